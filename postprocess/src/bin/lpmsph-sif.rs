@@ -1,0 +1,66 @@
+//! `lpmsph-sif RUNDIR`: mode-I stress intensity factor of every initial crack
+//! over time, K_I = c sigma_1 sqrt(pi Dp) at the crack-front particle with the
+//! largest sigma_1 (c = 0.951, paper Eq. 6, for RB cracks; 1, Eq. 5, for RP).
+//! Writes `SIF.csv` and prints the last value of each crack.
+
+use clap::Parser;
+use lpmsph::fracture::{crack_fronts, stress_intensity};
+use lpmsph_postprocess::{load_run, read_snapshot};
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// K_I of the initial cracks from the snapshots of a run.
+#[derive(Parser, Debug)]
+#[command(version, about)]
+struct Args {
+    /// Run directory (holds data/Part_*.bin).
+    rundir: PathBuf,
+    /// Directory written by gencase (default: RUNDIR).
+    #[arg(long)]
+    case: Option<PathBuf>,
+    /// Output CSV (default: RUNDIR/SIF.csv).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Only the last snapshot.
+    #[arg(long)]
+    last: bool,
+}
+
+fn run(a: &Args) -> Result<(), String> {
+    let run = load_run(&a.rundir, a.case.as_ref().unwrap_or(&a.rundir))?;
+    let fronts = crack_fronts(&run.case, &run.particles);
+    if fronts.is_empty() {
+        return Err(format!("{}: the case has no <crack>: there is no stress intensity factor to compute", a.rundir.join("case.xml").display()));
+    }
+    let out = a.out.clone().unwrap_or_else(|| a.rundir.join("SIF.csv"));
+    let mut csv = String::from("time [s],crack,method,particle,x [m],z [m],sigma1 [Pa],K_I [Pa m^0.5]\n");
+    let snaps: Vec<_> = if a.last { run.snapshots.last().cloned().into_iter().collect() } else { run.snapshots.clone() };
+    let mut last = Vec::new();
+    for path in &snaps {
+        let s = read_snapshot(&run, path)?;
+        last.clear();
+        for f in &fronts {
+            let (k, i, s1) = stress_intensity(f, &s.fields, run.particles.dp);
+            let q = run.particles.pos[i];
+            csv.push_str(&format!("{:.9e},{},{},{i},{:.9e},{:.9e},{s1:.9e},{k:.9e}\n", s.time, f.crack.name, f.crack.method.name(), q[0], q[1]));
+            last.push((f.crack.name.clone(), s.time, k));
+        }
+    }
+    std::fs::File::create(&out).and_then(|mut f| f.write_all(csv.as_bytes())).map_err(|e| format!("{}: {e}", out.display()))?;
+    for (name, t, k) in last {
+        println!("crack {name}: K_I = {k:.6e} Pa m^0.5 at t = {t:.6e} s");
+    }
+    println!("wrote {}", out.display());
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run(&Args::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("lpmsph-sif: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,48 @@
+//! Post-processing of lpmsph runs: shared loading of a run directory and the
+//! small helpers the binaries use (`lpmsph-sif`, `lpmsph-probe`, `lpmsph-vtk`).
+#![warn(missing_docs)]
+
+use lpmsph::case::Case;
+use lpmsph::io::snapshot;
+use lpmsph::model::particles::SolidParticles;
+use std::path::{Path, PathBuf};
+
+/// A run read back from disk.
+pub struct Run {
+    /// The resolved case.
+    pub case: Case,
+    /// The particles.
+    pub particles: SolidParticles,
+    /// Snapshot files in output order.
+    pub snapshots: Vec<PathBuf>,
+}
+
+/// Loads the case and particles of `case_dir` and lists the snapshots of `run_dir`.
+pub fn load_run(run_dir: &Path, case_dir: &Path) -> Result<Run, String> {
+    let case = lpmsph::case::read_case(&case_dir.join("case.xml"), &[]).map_err(|e| e.to_string())?;
+    let particles = lpmsph::io::particle_file::read(&case_dir.join("particles.lpm")).map_err(|e| e.to_string())?;
+    let snapshots = snapshot::list(run_dir);
+    if snapshots.is_empty() {
+        return Err(format!("{}: no snapshots (data/Part_*.bin): has lpmsph-solver run here?", run_dir.display()));
+    }
+    Ok(Run { case, particles, snapshots })
+}
+
+/// Reads a snapshot and checks it matches the particle set.
+pub fn read_snapshot(run: &Run, path: &Path) -> Result<snapshot::Snapshot, String> {
+    let s = snapshot::read(path).map_err(|e| e.to_string())?;
+    if s.fields.u.len() != run.particles.len() {
+        return Err(format!("{}: {} particles, the case has {}: snapshot from another run", path.display(), s.fields.u.len(), run.particles.len()));
+    }
+    Ok(s)
+}
+
+/// Parses "x,z" into a point.
+pub fn parse_point(s: &str) -> Result<[f64; 2], String> {
+    let v: Vec<&str> = s.split(',').collect();
+    let num = |t: &str| t.trim().parse::<f64>().map_err(|_| format!("--point {s}: '{t}' is not a number (expected X,Z in metres)"));
+    match v.as_slice() {
+        [x, z] => Ok([num(x)?, num(z)?]),
+        _ => Err(format!("--point {s}: expected X,Z in metres")),
+    }
+}

@@ -1,0 +1,311 @@
+//! CPU backend: the stages of [`crate::stages`] over all particles with rayon,
+//! in f32 or f64. Gather formulation (each particle sums over its own slots),
+//! so no atomics are needed and the result does not depend on the thread count.
+
+use super::{Energies, ForceInput, ForceReductions, IntegrateInput, SolidBackend, SolidFields};
+use crate::case::Case;
+use crate::model::lattice::{NO_NEIGHBOUR, SLOTS, SLOT_LAYER};
+use crate::model::particles::SolidParticles;
+use crate::model::real::Real;
+use crate::solver::boundary::BoundarySetup;
+use crate::stages::bond::{bond_force, bond_stiffness, kinematics, SlotGeometry};
+use rayon::prelude::*;
+
+const MIN_LEN: usize = 512;
+
+/// Solid state and constants on the CPU in precision `R`.
+pub struct CpuSolid<R: Real> {
+    geo: SlotGeometry<R>,
+    /// Neighbour per slot; empty slots point to the particle itself.
+    nbr: Vec<[u32; SLOTS]>,
+    /// Intact-bond masks.
+    pub intact: Vec<u32>,
+    mass: Vec<R>,
+    inv_mass: Vec<R>,
+    /// Bond stiffness per layer of each particle's material.
+    k: Vec<[R; 2]>,
+    /// Non-local parameter T of each particle's material.
+    t: Vec<R>,
+    /// 1 / (2 V) for the virial stress.
+    inv_2v: Vec<R>,
+    /// Displacement.
+    pub u: Vec<[R; 2]>,
+    /// Velocity (at integer or half steps, see the time loop).
+    pub v: Vec<[R; 2]>,
+    /// Acceleration of the last force stage.
+    pub acc: Vec<[R; 2]>,
+    /// T_I S_I^l per layer.
+    ts: Vec<[R; 2]>,
+    load_group: Vec<u16>,
+    constraint_group: Vec<u16>,
+    threads: usize,
+}
+
+#[inline(always)]
+fn r2<R: Real>(a: [f64; 2]) -> [R; 2] {
+    [R::from_f64(a[0]), R::from_f64(a[1])]
+}
+
+impl<R: Real> CpuSolid<R> {
+    /// Uploads a particle set with its materials and BC groups.
+    pub fn new(case: &Case, p: &SolidParticles, bc: &BoundarySetup, threads: usize) -> Self {
+        let n = p.len();
+        let consts: Vec<_> = case.materials.iter().map(|m| m.lattice_constants(p.dp)).collect();
+        let nbr = p
+            .nbr
+            .iter()
+            .enumerate()
+            .map(|(i, nb)| nb.map(|j| if j == NO_NEIGHBOUR { i as u32 } else { j }))
+            .collect();
+        let c = |i: usize| &consts[p.material[i] as usize];
+        Self {
+            geo: SlotGeometry::new(p.dp),
+            nbr,
+            intact: p.intact.clone(),
+            mass: (0..n).map(|i| R::from_f64(c(i).mass)).collect(),
+            inv_mass: (0..n).map(|i| R::from_f64(1.0 / c(i).mass)).collect(),
+            k: (0..n).map(|i| [R::from_f64(c(i).k1), R::from_f64(c(i).k2)]).collect(),
+            t: (0..n).map(|i| R::from_f64(c(i).t)).collect(),
+            inv_2v: (0..n).map(|i| R::from_f64(0.5 / c(i).volume)).collect(),
+            u: vec![[R::ZERO; 2]; n],
+            v: vec![[R::ZERO; 2]; n],
+            acc: vec![[R::ZERO; 2]; n],
+            ts: vec![[R::ZERO; 2]; n],
+            load_group: bc.load_group.clone(),
+            constraint_group: bc.constraint_group.clone(),
+            threads,
+        }
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.u.len()
+    }
+
+    /// True when empty.
+    pub fn is_empty(&self) -> bool {
+        self.u.is_empty()
+    }
+
+    /// Sets displacement and velocity (restart, tests).
+    pub fn set_state(&mut self, u: &[[f64; 2]], v: &[[f64; 2]]) {
+        self.u = u.iter().map(|x| r2(*x)).collect();
+        self.v = v.iter().map(|x| r2(*x)).collect();
+    }
+
+    /// Same-layer sums S_I^l of particle `i` (unscaled).
+    #[inline(always)]
+    fn sums_of(&self, i: usize) -> [R; 2] {
+        let ui = self.u[i];
+        let m = self.intact[i];
+        let mut s = [R::ZERO; 2];
+        for slot in 0..SLOTS {
+            let j = self.nbr[i][slot] as usize;
+            let b = kinematics(self.geo.x[slot], self.geo.len[slot], ui, self.u[j]);
+            let on = if (m >> slot) & 1 == 1 { R::ONE } else { R::ZERO };
+            s[SLOT_LAYER[slot]] += on * b.dl;
+        }
+        s
+    }
+
+    /// Internal force on particle `i` from the current sums.
+    #[inline(always)]
+    fn force_of(&self, i: usize) -> [R; 2] {
+        let ui = self.u[i];
+        let m = self.intact[i];
+        let (ki, tsi) = (self.k[i], self.ts[i]);
+        let mut f = [R::ZERO; 2];
+        for slot in 0..SLOTS {
+            let j = self.nbr[i][slot] as usize;
+            let l = SLOT_LAYER[slot];
+            let b = kinematics(self.geo.x[slot], self.geo.len[slot], ui, self.u[j]);
+            let on = if (m >> slot) & 1 == 1 { R::ONE } else { R::ZERO };
+            let fs = bond_force(on, bond_stiffness(ki[l], self.k[j][l]), b.dl, tsi[l], self.ts[j][l]) / b.len;
+            f[0] += fs * b.r[0];
+            f[1] += fs * b.r[1];
+        }
+        f
+    }
+
+    /// Stress (sxx, szz, sxz) and strain energy share of particle `i`.
+    fn stress_of(&self, i: usize) -> ([f64; 3], f64) {
+        let ui = self.u[i];
+        let m = self.intact[i];
+        let (ki, tsi) = (self.k[i], self.ts[i]);
+        let mut s = [0.0f64; 3];
+        let mut e_bond = 0.0;
+        for slot in 0..SLOTS {
+            if (m >> slot) & 1 == 0 {
+                continue;
+            }
+            let j = self.nbr[i][slot] as usize;
+            let l = SLOT_LAYER[slot];
+            let b = kinematics(self.geo.x[slot], self.geo.len[slot], ui, self.u[j]);
+            let k = bond_stiffness(ki[l], self.k[j][l]);
+            let f = bond_force(R::ONE, k, b.dl, tsi[l], self.ts[j][l]).to_f64();
+            let (rx, rz, len) = (b.r[0].to_f64(), b.r[1].to_f64(), b.len.to_f64());
+            let c = f / len;
+            s[0] += c * rx * rx;
+            s[1] += c * rz * rz;
+            s[2] += c * rx * rz;
+            // Each bond's energy is shared by its two ends.
+            e_bond += 0.25 * k.to_f64() * b.dl.to_f64() * b.dl.to_f64();
+        }
+        let w = -self.inv_2v[i].to_f64();
+        let sums = self.sums_of(i);
+        let t = self.t[i].to_f64();
+        let e_nl = 0.5 * t * (sums[0].to_f64().powi(2) + sums[1].to_f64().powi(2));
+        ([s[0] * w, s[1] * w, s[2] * w], e_bond + e_nl)
+    }
+
+    fn pool(&self) -> rayon::ThreadPool {
+        rayon::ThreadPoolBuilder::new().num_threads(self.threads).build().expect("rayon pool")
+    }
+}
+
+impl<R: Real> SolidBackend for CpuSolid<R> {
+    fn describe(&self) -> String {
+        format!("cpu {}, {} thread{}", R::NAME, self.threads, if self.threads == 1 { "" } else { "s" })
+    }
+
+    fn bond_sums(&mut self) {
+        let mut ts = std::mem::take(&mut self.ts);
+        let this = &*self;
+        ts.par_iter_mut().with_min_len(MIN_LEN).enumerate().for_each(|(i, out)| {
+            let s = this.sums_of(i);
+            let t = this.t[i];
+            *out = [t * s[0], t * s[1]];
+        });
+        self.ts = ts;
+    }
+
+    fn bond_force(&mut self, input: &ForceInput) -> ForceReductions {
+        let mut acc = std::mem::take(&mut self.acc);
+        let this = &*self;
+        let loads: Vec<[R; 2]> = input.loads.iter().map(|f| r2(*f)).collect();
+        let g: [R; 2] = r2(input.gravity);
+        let c = R::from_f64(input.damping);
+        let red = acc
+            .par_iter_mut()
+            .with_min_len(MIN_LEN)
+            .enumerate()
+            .map(|(i, a)| {
+                let f = this.force_of(i);
+                let fext = if this.load_group.is_empty() { [R::ZERO; 2] } else { loads[this.load_group[i] as usize] };
+                let im = this.inv_mass[i];
+                let vi = this.v[i];
+                *a = [
+                    (f[0] + fext[0]) * im + g[0] - c * vi[0],
+                    (f[1] + fext[1]) * im + g[1] - c * vi[1],
+                ];
+                if !input.reductions {
+                    return ForceReductions::default();
+                }
+                let mask = if this.constraint_group.is_empty() { 0 } else { input.masks[this.constraint_group[i] as usize] };
+                let ui = this.u[i];
+                let m = this.mass[i].to_f64();
+                let mut r = ForceReductions::default();
+                for d in 0..2 {
+                    let (fi, fe, u) = (f[d].to_f64(), fext[d].to_f64() + m * g[d].to_f64(), ui[d].to_f64());
+                    r.u_dot_f += u * fi;
+                    r.m_u2 += m * u * u;
+                    if (mask >> d) & 1 == 1 {
+                        r.reference2 += fi * fi;
+                    } else {
+                        r.residual2 += (fi + fe) * (fi + fe);
+                        r.reference2 += fe * fe;
+                    }
+                }
+                r
+            })
+            .reduce(ForceReductions::default, |a, b| ForceReductions {
+                u_dot_f: a.u_dot_f + b.u_dot_f,
+                m_u2: a.m_u2 + b.m_u2,
+                residual2: a.residual2 + b.residual2,
+                reference2: a.reference2 + b.reference2,
+            });
+        self.acc = acc;
+        red
+    }
+
+    fn integrate(&mut self, input: &IntegrateInput) {
+        let kick = R::from_f64(input.kick);
+        let drift = R::from_f64(input.drift);
+        let vel: Vec<[R; 2]> = input.velocity.iter().map(|v| r2(*v)).collect();
+        let acc = &self.acc;
+        let cg = &self.constraint_group;
+        let masks = &input.masks;
+        self.v
+            .par_iter_mut()
+            .with_min_len(MIN_LEN)
+            .zip(self.u.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (v, u))| {
+                let a = acc[i];
+                let mut nv = [v[0] + kick * a[0], v[1] + kick * a[1]];
+                if !cg.is_empty() {
+                    let g = cg[i] as usize;
+                    if g != 0 {
+                        for d in 0..2 {
+                            if (masks[g] >> d) & 1 == 1 {
+                                nv[d] = vel[g][d];
+                            }
+                        }
+                    }
+                }
+                *v = nv;
+                u[0] += drift * nv[0];
+                u[1] += drift * nv[1];
+            });
+    }
+
+    fn fields(&mut self) -> (SolidFields, Energies) {
+        let this = &*self;
+        let res: Vec<([f64; 3], f64, f64)> = (0..this.len())
+            .into_par_iter()
+            .with_min_len(MIN_LEN)
+            .map(|i| {
+                let (s, e) = this.stress_of(i);
+                let v = this.v[i];
+                let ke = 0.5 * this.mass[i].to_f64() * (v[0].to_f64().powi(2) + v[1].to_f64().powi(2));
+                (s, e, ke)
+            })
+            .collect();
+        let energies = Energies { kinetic: res.iter().map(|r| r.2).sum(), strain: res.iter().map(|r| r.1).sum() };
+        let f = SolidFields {
+            u: self.u.iter().map(|x| [x[0].to_f64(), x[1].to_f64()]).collect(),
+            v: self.v.iter().map(|x| [x[0].to_f64(), x[1].to_f64()]).collect(),
+            stress: res.into_iter().map(|r| r.0).collect(),
+            intact: self.intact.clone(),
+        };
+        (f, energies)
+    }
+
+    fn sample(&mut self, idx: &[usize]) -> Vec<([f64; 2], [f64; 3])> {
+        idx.iter()
+            .map(|&i| ([self.u[i][0].to_f64(), self.u[i][1].to_f64()], self.stress_of(i).0))
+            .collect()
+    }
+
+    fn max_speed(&self) -> (f64, usize) {
+        self.v
+            .par_iter()
+            .enumerate()
+            .map(|(i, v)| ((v[0].to_f64().powi(2) + v[1].to_f64().powi(2)).sqrt(), i))
+            .reduce(|| (0.0, 0), |a, b| if b.0 > a.0 { b } else { a })
+    }
+
+    fn first_non_finite(&self) -> Option<usize> {
+        self.u
+            .par_iter()
+            .zip(self.v.par_iter())
+            .position_first(|(u, v)| !(u[0].is_finite() && u[1].is_finite() && v[0].is_finite() && v[1].is_finite()))
+    }
+}
+
+impl<R: Real> CpuSolid<R> {
+    /// Runs `f` inside this backend's thread pool.
+    pub fn install<T: Send>(&self, f: impl FnOnce() -> T + Send) -> T {
+        self.pool().install(f)
+    }
+}

@@ -1,0 +1,94 @@
+//! `gencase CASE.xml OUTDIR`: validates a case, builds its particles, bonds and
+//! cracks, and writes `OUTDIR/particles.lpm`, `OUTDIR/case.xml` (resolved),
+//! `OUTDIR/initial.vtu` and `OUTDIR/removed_bonds.vtu`.
+
+use clap::Parser;
+use lpmsph::case::parse_case_tree;
+use lpmsph::fracture::crack_fronts;
+use lpmsph::gen::{build_particles, summary};
+use lpmsph::solver::boundary::BoundarySetup;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Builds the particles of an lpmsph case.
+#[derive(Parser, Debug)]
+#[command(version, about = "XML case -> particles, bonds, cracks (lpmsph)")]
+struct Args {
+    /// The case file (XML).
+    case: PathBuf,
+    /// Output directory (created if missing).
+    outdir: PathBuf,
+    /// Override a variable of <casedef><vars>, e.g. --var dp=2e-5 (repeatable).
+    #[arg(long = "var", value_name = "NAME=VALUE")]
+    vars: Vec<String>,
+    /// Print only errors.
+    #[arg(long)]
+    quiet: bool,
+}
+
+fn run(args: &Args) -> Result<(), String> {
+    let mut overrides = Vec::new();
+    for v in &args.vars {
+        let (k, val) = v.split_once('=').ok_or_else(|| format!("--var {v}: expected NAME=VALUE"))?;
+        overrides.push((k.trim().to_string(), val.trim().to_string()));
+    }
+    let file = args.case.display().to_string();
+    let text = std::fs::read_to_string(&args.case).map_err(|e| format!("{file}: cannot read case file: {e}"))?;
+    let dir = args.case.parent().map(Path::to_path_buf).unwrap_or_default();
+    let (case, tree) = parse_case_tree(&text, &file, &dir, &overrides).map_err(|e| e.to_string())?;
+    let particles = build_particles(&case).map_err(|e| e.to_string())?;
+    let bc = BoundarySetup::new(&case, &particles).map_err(|e| e.to_string())?;
+    let (dt, dt_crit) = lpmsph::solver::run::time_step(&case);
+    let fronts = crack_fronts(&case, &particles);
+    let removed = summary::removed_bonds(&particles);
+    summary::check_out_dir(&args.outdir)?;
+    std::fs::create_dir_all(&args.outdir).map_err(|e| format!("{}: cannot create: {e}", args.outdir.display()))?;
+    // Stale outputs of an earlier run would look like results of this one.
+    for stale in ["Run.summary", "Run.csv", "Part.pvd"] {
+        let _ = std::fs::remove_file(args.outdir.join(stale));
+    }
+    for sub in ["data", "vtk"] {
+        let _ = std::fs::remove_dir_all(args.outdir.join(sub));
+    }
+    let w = |r: Result<(), String>| r;
+    w(lpmsph::io::particle_file::write(&args.outdir.join("particles.lpm"), &particles).map_err(|e| format!("{}: {e}", args.outdir.display())))?;
+    w(summary::write_initial_vtu(&args.outdir.join("initial.vtu"), &particles))?;
+    w(summary::write_removed_bonds_vtu(&args.outdir.join("removed_bonds.vtu"), &particles, &removed))?;
+    let xml = summary::resolved_case_xml(&tree, &dir, particles.len(), particles.intact_bond_count(), dt_crit);
+    // The resolved case is written last: a directory without it is incomplete.
+    lpmsph::io::write_atomic(&args.outdir.join("case.xml"), xml.as_bytes()).map_err(|e| format!("{}: {e}", args.outdir.display()))?;
+    if !args.quiet {
+        println!("gencase: case '{}' -> {}", case.name, args.outdir.display());
+        println!("  dp = {:e} m, {} particles, {} bonds ({} removed by cracks)", case.dp, particles.len(), particles.intact_bond_count(), removed.len());
+        for (m, mat) in case.materials.iter().enumerate() {
+            let c = mat.lattice_constants(case.dp);
+            let count = particles.material.iter().filter(|&&x| x as usize == m).count();
+            println!(
+                "  material '{}': {count} particles, {}, k1 = {:.4e}, k2 = {:.4e}, T = {:.4e} N/m, c_L = {:.1} m/s, dt_crit = {:.4e} s",
+                mat.name, mat.plane.name(), c.k1, c.k2, c.t, mat.c_longitudinal(), c.dt_crit
+            );
+        }
+        for (b, m) in case.boundaries.iter().zip(&bc.members) {
+            println!("  boundary '{}' ({}): {} particles", b.name, b.kind.element(), m.len());
+        }
+        for f in &fronts {
+            println!(
+                "  crack '{}' ({}): start ({:e}, {:e}), tip ({:e}, {:e}) m on the lattice, {} crack-front particle(s)",
+                f.crack.name, f.crack.method.name(), f.crack.start[0], f.crack.start[1], f.crack.tip[0], f.crack.tip[1], f.particles.len()
+            );
+        }
+        println!("  dt = {dt:.4e} s ({:.3} x stable), {} steps to TimeMax = {:e} s", dt / dt_crit, (case.exec.time_max / dt).ceil(), case.exec.time_max);
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("gencase: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,63 @@
+//! `lpmsph-solver OUTDIR`: runs a case prepared by gencase and writes
+//! snapshots, VTK, Run.csv and probe CSVs.
+
+use clap::Parser;
+use lpmsph::model::real::Precision;
+use lpmsph::solver::{run_case, RunOptions};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Runs an lpmsph case.
+#[derive(Parser, Debug)]
+#[command(version, about = "SPH-LPM solver (lpmsph): runs a directory prepared by gencase")]
+struct Args {
+    /// Directory written by gencase.
+    casedir: PathBuf,
+    /// Output directory (default: the case directory).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Arithmetic precision: f32 (default) or f64 (reference).
+    #[arg(long, default_value = "f32", value_parser = ["f32", "f64"])]
+    precision: String,
+    /// Worker threads (default: all cores).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// No progress bar, warnings and errors only.
+    #[arg(long)]
+    quiet: bool,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let level = if args.quiet { "warn" } else { "info" };
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(level)).format_target(false).init();
+    let opts = RunOptions {
+        out_dir: args.out.clone().unwrap_or_else(|| args.casedir.clone()),
+        case_dir: args.casedir,
+        precision: Precision::parse(&args.precision).expect("clap checked the value"),
+        threads: args.threads,
+        quiet: args.quiet,
+    };
+    match run_case(&opts) {
+        Ok(s) => {
+            if !args.quiet {
+                println!(
+                    "lpmsph-solver: {} steps, t = {:.6e} s, {:.2} s wall, {:.3e} particle-bond updates/s{}",
+                    s.steps,
+                    s.time,
+                    s.wall,
+                    s.bond_updates_per_s(),
+                    match s.converged {
+                        Some((st, r)) => format!(", relaxation converged at step {st} (residual {r:.2e})"),
+                        None => String::new(),
+                    }
+                );
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("lpmsph-solver: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

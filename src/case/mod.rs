@@ -1,0 +1,11 @@
+//! The case: a DualSPHysics-style XML file read into a validated [`Case`]
+//! (see `docs/case-format.md`).
+
+pub mod error;
+pub mod model;
+pub mod parse;
+pub mod xml;
+
+pub use error::CaseError;
+pub use model::*;
+pub use parse::{parse_case, parse_case_tree, read_case};

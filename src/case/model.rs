@@ -1,0 +1,414 @@
+//! The validated case: what `gencase` builds particles from and what the
+//! solver runs. All lengths in metres, times in seconds, stresses in pascals.
+
+use crate::model::material::Material;
+
+/// Geometry command of `<commands><mainlist>`, in document order.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// `<setmksolid mk="N"/>`: following shapes create particles of group N.
+    SetMkSolid {
+        /// The group number.
+        mk: u32,
+    },
+    /// `<setdrawmode mode="full|void"/>`: fill shapes, or remove particles inside them.
+    SetDrawMode {
+        /// True for `void` (carve).
+        void: bool,
+    },
+    /// A shape filled with lattice sites.
+    Draw {
+        /// The shape.
+        shape: Shape,
+        /// Source line, for messages.
+        line: usize,
+    },
+}
+
+/// A 2D shape in the x-z plane.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// `<drawbox>`: axis-aligned box from `point` with `size`.
+    Box {
+        /// Lower corner (x, z).
+        min: [f64; 2],
+        /// Upper corner (x, z).
+        max: [f64; 2],
+    },
+    /// `<drawpolygon>`: closed polygon (even-odd rule), vertices (x, z).
+    Polygon {
+        /// Vertices in order.
+        points: Vec<[f64; 2]>,
+    },
+    /// `<drawcircle>` (DualSPHysics `drawcylinder` seen end-on): disk.
+    Circle {
+        /// Centre (x, z).
+        center: [f64; 2],
+        /// Radius.
+        radius: f64,
+    },
+}
+
+impl Shape {
+    /// True when the point lies inside the shape.
+    pub fn contains(&self, p: [f64; 2]) -> bool {
+        match self {
+            Shape::Box { min, max } => p[0] >= min[0] && p[0] <= max[0] && p[1] >= min[1] && p[1] <= max[1],
+            Shape::Circle { center, radius } => {
+                let (dx, dz) = (p[0] - center[0], p[1] - center[1]);
+                dx * dx + dz * dz <= radius * radius
+            }
+            Shape::Polygon { points } => {
+                let mut inside = false;
+                let n = points.len();
+                for i in 0..n {
+                    let (a, b) = (points[i], points[(i + n - 1) % n]);
+                    if (a[1] > p[1]) != (b[1] > p[1]) {
+                        let x = a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]);
+                        if p[0] < x {
+                            inside = !inside;
+                        }
+                    }
+                }
+                inside
+            }
+        }
+    }
+    /// Axis-aligned bounds (min, max).
+    pub fn bounds(&self) -> ([f64; 2], [f64; 2]) {
+        match self {
+            Shape::Box { min, max } => (*min, *max),
+            Shape::Circle { center, radius } => {
+                ([center[0] - radius, center[1] - radius], [center[0] + radius, center[1] + radius])
+            }
+            Shape::Polygon { points } => {
+                let mut lo = [f64::INFINITY; 2];
+                let mut hi = [f64::NEG_INFINITY; 2];
+                for p in points {
+                    for d in 0..2 {
+                        lo[d] = lo[d].min(p[d]);
+                        hi[d] = hi[d].max(p[d]);
+                    }
+                }
+                (lo, hi)
+            }
+        }
+    }
+}
+
+/// `<solid mk material>`: which material a group of particles is made of.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolidDef {
+    /// Group number.
+    pub mk: u32,
+    /// Index into [`Case::materials`].
+    pub material: usize,
+}
+
+/// How an initial crack is represented (paper Fig. 2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CrackMethod {
+    /// Remove Bonds crossing the crack segment (K_I by paper Eq. 6).
+    RemoveBonds,
+    /// Remove the Particles on the crack segment (K_I by paper Eq. 5).
+    RemoveParticles,
+}
+
+impl CrackMethod {
+    /// The XML name: `RB` or `RP`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::RemoveBonds => "RB",
+            Self::RemoveParticles => "RP",
+        }
+    }
+    /// Geometry factor c in K_I = c sigma_1 sqrt(pi Dp): Eq. 6 (RB) or Eq. 5 (RP).
+    pub fn sif_factor(self) -> f64 {
+        match self {
+            Self::RemoveBonds => {
+                let s2 = std::f64::consts::SQRT_2;
+                8.0 * 2f64.powf(0.25) / ((4.0 + s2) * (2.0 + s2).sqrt())
+            }
+            Self::RemoveParticles => 1.0,
+        }
+    }
+}
+
+/// An initial crack: a segment from `start` (usually on or outside the surface) to `tip`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Crack {
+    /// Name used in outputs.
+    pub name: String,
+    /// RB or RP.
+    pub method: CrackMethod,
+    /// Start point (x, z) as written.
+    pub start: [f64; 2],
+    /// Tip (x, z) as written.
+    pub tip: [f64; 2],
+    /// Snap an axis-aligned crack onto the lattice so that Fig. 2 holds.
+    pub snap: bool,
+    /// Source line.
+    pub line: usize,
+}
+
+/// A face of a particle selection: the outermost lattice column or row.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Face {
+    /// Smallest x.
+    XMin,
+    /// Largest x.
+    XMax,
+    /// Smallest z.
+    ZMin,
+    /// Largest z.
+    ZMax,
+}
+
+impl Face {
+    /// Parses `xmin|xmax|zmin|zmax`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "xmin" => Some(Self::XMin),
+            "xmax" => Some(Self::XMax),
+            "zmin" => Some(Self::ZMin),
+            "zmax" => Some(Self::ZMax),
+            _ => None,
+        }
+    }
+}
+
+/// Which particles a boundary condition or probe acts on: the intersection of
+/// the filters that are given (none given: every solid particle).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Selection {
+    /// Only particles of this group.
+    pub mk: Option<u32>,
+    /// Only the outermost column/row on this side (of the mk-filtered set).
+    pub face: Option<Face>,
+    /// Only particles inside this box (min, max).
+    pub region: Option<([f64; 2], [f64; 2])>,
+    /// Only the particle(s) nearest to this point (ties within 1e-6 Dp all taken).
+    pub near: Option<[f64; 2]>,
+}
+
+/// Time profile multiplying a boundary condition's value.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Profile {
+    /// Always 1.
+    Constant,
+    /// 0 before `start`, 1 from `start` on.
+    Step {
+        /// Switch-on time.
+        start: f64,
+    },
+    /// 0 before `start`, then (t - start) / duration, held at 1 if `saturate`.
+    Ramp {
+        /// Start time.
+        start: f64,
+        /// Time to reach 1.
+        duration: f64,
+        /// Hold at 1 after `start + duration` (otherwise grows without bound).
+        saturate: bool,
+    },
+    /// Piecewise linear through (t, factor) points, constant outside.
+    Table {
+        /// Points with increasing t.
+        points: Vec<(f64, f64)>,
+    },
+}
+
+impl Profile {
+    /// Factor at time `t`.
+    pub fn factor(&self, t: f64) -> f64 {
+        match self {
+            Profile::Constant => 1.0,
+            Profile::Step { start } => {
+                if t >= *start {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            Profile::Ramp { start, duration, saturate } => {
+                let f = ((t - start) / duration).max(0.0);
+                if *saturate {
+                    f.min(1.0)
+                } else {
+                    f
+                }
+            }
+            Profile::Table { points } => {
+                if t <= points[0].0 {
+                    return points[0].1;
+                }
+                for w in points.windows(2) {
+                    if t <= w[1].0 {
+                        let s = (t - w[0].0) / (w[1].0 - w[0].0);
+                        return w[0].1 + s * (w[1].1 - w[0].1);
+                    }
+                }
+                points[points.len() - 1].1
+            }
+        }
+    }
+}
+
+/// What a boundary condition does.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BcKind {
+    /// Traction vector (Pa) on a face: each particle gets t Dp thickness.
+    Traction {
+        /// Traction (x, z) \[Pa\].
+        traction: [f64; 2],
+    },
+    /// Total force (N) shared equally by the selected particles.
+    Force {
+        /// Force (x, z) \[N\].
+        force: [f64; 2],
+    },
+    /// Imposed velocity on the given components (None = free).
+    Velocity {
+        /// Velocity (x, z) \[m/s\].
+        velocity: [Option<f64>; 2],
+    },
+    /// Zero displacement on the given components (both: clamped; one: roller).
+    Fixed {
+        /// Which components (x, z) are fixed.
+        components: [bool; 2],
+    },
+}
+
+impl BcKind {
+    /// The XML element name.
+    pub fn element(&self) -> &'static str {
+        match self {
+            BcKind::Traction { .. } => "traction",
+            BcKind::Force { .. } => "force",
+            BcKind::Velocity { .. } => "velocity",
+            BcKind::Fixed { .. } => "fixed",
+        }
+    }
+    /// Components this condition constrains kinematically.
+    pub fn constrained(&self) -> [bool; 2] {
+        match self {
+            BcKind::Velocity { velocity } => [velocity[0].is_some(), velocity[1].is_some()],
+            BcKind::Fixed { components } => *components,
+            _ => [false, false],
+        }
+    }
+}
+
+/// A boundary condition on a particle selection.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundaryCondition {
+    /// Name used in outputs and messages.
+    pub name: String,
+    /// What it does.
+    pub kind: BcKind,
+    /// Where.
+    pub selection: Selection,
+    /// When (multiplies the value; ignored by `fixed`).
+    pub profile: Profile,
+    /// Source line.
+    pub line: usize,
+}
+
+/// Dynamic relaxation: mass-proportional damping to reach a static equilibrium.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Relaxation {
+    /// Damping coefficient c \[1/s\]; None = adaptive (c = 2 omega, omega from the
+    /// Rayleigh quotient of the current displacement, Underwood's ADR).
+    pub coefficient: Option<f64>,
+    /// Converged when |residual force| / |reference force| falls below this.
+    pub tolerance: f64,
+    /// Steps between convergence checks.
+    pub check_every: usize,
+    /// Stop the run when converged (otherwise carry on to TimeMax).
+    pub stop: bool,
+}
+
+/// A probe point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProbePoint {
+    /// Name (file `Probe_<name>.csv`).
+    pub name: String,
+    /// Position (x, z); the nearest particle is sampled.
+    pub pos: [f64; 2],
+}
+
+/// Probes and their sampling interval.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Probes {
+    /// Sampling interval \[s\]; 0 = every step.
+    pub interval: f64,
+    /// Points.
+    pub points: Vec<ProbePoint>,
+}
+
+/// `<execution><parameters>`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExecParams {
+    /// End time \[s\].
+    pub time_max: f64,
+    /// Output interval \[s\].
+    pub time_out: f64,
+    /// Fraction of the stable time step used (0, 1].
+    pub dt_safety: f64,
+    /// A forced time step \[s\] instead of the automatic one.
+    pub dt_fixed: Option<f64>,
+}
+
+/// Values computed by `gencase` and recorded in the resolved case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Resolved {
+    /// Number of particles.
+    pub particles: usize,
+    /// Number of bonds at the start (each counted once, cracks removed).
+    pub bonds: usize,
+    /// Stable time step of the lattice \[s\].
+    pub dt_crit: f64,
+}
+
+/// A whole, validated case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Case {
+    /// File the case was read from.
+    pub file: String,
+    /// Case name (`<case name>` or the file stem).
+    pub name: String,
+    /// Variables after command-line overrides (name, value as text).
+    pub vars: Vec<(String, String)>,
+    /// Lattice spacing Dp \[m\].
+    pub dp: f64,
+    /// Domain lower corner (x, z).
+    pub pointmin: [f64; 2],
+    /// Domain upper corner (x, z).
+    pub pointmax: [f64; 2],
+    /// Gravity (x, z) \[m/s^2\].
+    pub gravity: [f64; 2],
+    /// Geometry commands.
+    pub commands: Vec<Command>,
+    /// Materials.
+    pub materials: Vec<Material>,
+    /// Groups made of each material.
+    pub solids: Vec<SolidDef>,
+    /// Initial cracks.
+    pub cracks: Vec<Crack>,
+    /// Boundary conditions.
+    pub boundaries: Vec<BoundaryCondition>,
+    /// Dynamic relaxation, if the case asks for a static solution.
+    pub relaxation: Option<Relaxation>,
+    /// Probes, if any.
+    pub probes: Option<Probes>,
+    /// Execution parameters.
+    pub exec: ExecParams,
+    /// Present in a case written by gencase.
+    pub resolved: Option<Resolved>,
+}
+
+impl Case {
+    /// The material of a group, if the group is declared.
+    pub fn material_of_mk(&self, mk: u32) -> Option<&Material> {
+        self.solids.iter().find(|s| s.mk == mk).map(|s| &self.materials[s.material])
+    }
+}

@@ -1,0 +1,590 @@
+//! Reads a case file: XML tree -> variable substitution -> schema walk with
+//! checks -> [`Case`]. Every error names the file, line and element.
+
+use super::error::CaseError;
+use super::model::*;
+use super::xml::{self, Element};
+use crate::model::material::{Material, PlaneModel};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Attributes accepted on every element (DualSPHysics style documentation).
+const DOC_ATTRS: [&str; 2] = ["comment", "units_comment"];
+
+struct Ctx<'a> {
+    file: &'a str,
+    dir: &'a Path,
+}
+
+type R<T> = Result<T, CaseError>;
+
+impl Ctx<'_> {
+    fn err(&self, el: &Element, msg: String) -> CaseError {
+        CaseError::at(self.file, el.line, &el.name, msg)
+    }
+
+    /// Rejects unknown attributes and children.
+    fn check(&self, el: &Element, attrs: &[&str], children: &[&str]) -> R<()> {
+        for (k, _) in &el.attrs {
+            if !attrs.contains(&k.as_str()) && !DOC_ATTRS.contains(&k.as_str()) {
+                let mut expected: Vec<&str> = attrs.to_vec();
+                expected.extend(DOC_ATTRS);
+                return Err(self.err(el, format!("unknown attribute '{k}' (expected one of: {})", expected.join(", "))));
+            }
+        }
+        for c in &el.children {
+            if !children.contains(&c.name.as_str()) {
+                let what = if children.is_empty() {
+                    format!("<{}> takes no child elements", el.name)
+                } else {
+                    format!("expected one of: {}", children.iter().map(|c| format!("<{c}>")).collect::<Vec<_>>().join(", "))
+                };
+                return Err(CaseError::at(self.file, c.line, &c.name, format!("unknown element inside <{}> ({what})", el.name)));
+            }
+        }
+        Ok(())
+    }
+
+    fn attr<'e>(&self, el: &'e Element, name: &str) -> Option<&'e str> {
+        el.attrs.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_str())
+    }
+
+    fn req_str<'e>(&self, el: &'e Element, name: &str) -> R<&'e str> {
+        match self.attr(el, name) {
+            Some(v) if !v.trim().is_empty() => Ok(v.trim()),
+            Some(_) => Err(self.err(el, format!("attribute '{name}' is empty: a value is expected"))),
+            None => Err(self.err(el, format!("missing attribute '{name}'"))),
+        }
+    }
+
+    fn num(&self, el: &Element, name: &str, v: &str) -> R<f64> {
+        let x: f64 = v
+            .trim()
+            .parse()
+            .map_err(|_| self.err(el, format!("attribute '{name}' = '{v}' is not a number")))?;
+        if !x.is_finite() {
+            return Err(self.err(el, format!("attribute '{name}' = '{v}' is not a finite number")));
+        }
+        Ok(x)
+    }
+
+    fn req_f64(&self, el: &Element, name: &str) -> R<f64> {
+        let v = self.req_str(el, name)?;
+        self.num(el, name, v)
+    }
+
+    fn opt_f64(&self, el: &Element, name: &str) -> R<Option<f64>> {
+        match self.attr(el, name) {
+            None => Ok(None),
+            Some(_) => Ok(Some(self.req_f64(el, name)?)),
+        }
+    }
+
+    fn positive(&self, el: &Element, name: &str) -> R<f64> {
+        let x = self.req_f64(el, name)?;
+        if x <= 0.0 {
+            return Err(self.err(el, format!("attribute '{name}' = {x} must be positive")));
+        }
+        Ok(x)
+    }
+
+    fn u32_attr(&self, el: &Element, name: &str) -> R<Option<u32>> {
+        match self.attr(el, name) {
+            None => Ok(None),
+            Some(v) => v
+                .trim()
+                .parse::<u32>()
+                .map(Some)
+                .map_err(|_| self.err(el, format!("attribute '{name}' = '{v}' is not a non-negative integer"))),
+        }
+    }
+
+    fn bool_attr(&self, el: &Element, name: &str, default: bool) -> R<bool> {
+        match self.attr(el, name) {
+            None => Ok(default),
+            Some("true") | Some("1") => Ok(true),
+            Some("false") | Some("0") => Ok(false),
+            Some(v) => Err(self.err(el, format!("attribute '{name}' = '{v}': expected true or false"))),
+        }
+    }
+
+    fn one_child<'e>(&self, el: &'e Element, name: &str) -> R<Option<&'e Element>> {
+        let mut it = el.children.iter().filter(|c| c.name == name);
+        let first = it.next();
+        if let Some(second) = it.next() {
+            return Err(CaseError::at(self.file, second.line, name, format!("<{name}> given twice inside <{}>", el.name)));
+        }
+        Ok(first)
+    }
+
+    fn req_child<'e>(&self, el: &'e Element, name: &str) -> R<&'e Element> {
+        self.one_child(el, name)?.ok_or_else(|| self.err(el, format!("missing child element <{name}>")))
+    }
+
+    /// A point given by x, (y), z attributes; y ignored in 2D but must be a number.
+    fn point(&self, el: &Element, extra: &[&str]) -> R<[f64; 2]> {
+        let mut allowed = vec!["x", "y", "z"];
+        allowed.extend_from_slice(extra);
+        self.check(el, &allowed, &[])?;
+        self.opt_f64(el, "y")?;
+        Ok([self.req_f64(el, "x")?, self.req_f64(el, "z")?])
+    }
+}
+
+/// Reads and validates a case file, applying `overrides` (from `--var name=value`).
+pub fn read_case(path: &Path, overrides: &[(String, String)]) -> Result<Case, CaseError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| CaseError::file(&file, format!("cannot read case file: {e}")))?;
+    parse_case(&text, &file, path.parent().unwrap_or(Path::new(".")), overrides)
+}
+
+/// Parses case text (see [`read_case`]); `dir` resolves relative file names.
+pub fn parse_case(text: &str, file: &str, dir: &Path, overrides: &[(String, String)]) -> Result<Case, CaseError> {
+    parse_case_tree(text, file, dir, overrides).map(|(c, _)| c)
+}
+
+/// Like [`parse_case`], and also returns the XML tree with the variables
+/// substituted and overridden (what gencase writes back as the resolved case).
+pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String, String)]) -> Result<(Case, Element), CaseError> {
+    let mut root = xml::parse_document(text, file)?;
+    let cx = Ctx { file, dir };
+    if root.name != "case" {
+        return Err(cx.err(&root, "root element must be <case>".into()));
+    }
+    cx.check(&root, &["name"], &["casedef", "execution", "resolved"])?;
+    // Variables first: they may be used anywhere else.
+    let mut vars: BTreeMap<String, String> = BTreeMap::new();
+    let mut var_order = Vec::new();
+    let casedef_el = cx.req_child(&root, "casedef")?;
+    if let Some(vs) = cx.one_child(casedef_el, "vars")? {
+        cx.check(vs, &[], &["var"])?;
+        for v in &vs.children {
+            cx.check(v, &["name", "value"], &[])?;
+            let name = cx.req_str(v, "name")?.to_string();
+            let value = cx.req_str(v, "value")?.to_string();
+            if vars.insert(name.clone(), value).is_some() {
+                return Err(cx.err(v, format!("variable '{name}' defined twice")));
+            }
+            var_order.push(name);
+        }
+    }
+    for (k, v) in overrides {
+        if !vars.contains_key(k) {
+            let known: Vec<&str> = var_order.iter().map(|s| s.as_str()).collect();
+            return Err(CaseError::file(
+                file,
+                format!("--var {k}={v}: the case defines no variable '{k}' (defined: {})", if known.is_empty() { "none".to_string() } else { known.join(", ") }),
+            ));
+        }
+        vars.insert(k.clone(), v.clone());
+    }
+    xml::substitute(&mut root, &vars, file)?;
+    // Record the overrides in the <var> elements themselves.
+    for c in root.children.iter_mut().filter(|c| c.name == "casedef") {
+        for vs in c.children.iter_mut().filter(|c| c.name == "vars") {
+            for v in vs.children.iter_mut() {
+                let name = v.attrs.iter().find(|(k, _)| k == "name").map(|(_, v)| v.clone()).unwrap_or_default();
+                if let Some(val) = vars.get(&name) {
+                    for (k, x) in v.attrs.iter_mut() {
+                        if k == "value" {
+                            *x = val.clone();
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let casedef = cx.req_child(&root, "casedef")?;
+    cx.check(casedef, &[], &["vars", "constantsdef", "geometry", "materials", "solids", "cracks", "boundaries"])?;
+
+    let mut gravity = [0.0, 0.0];
+    if let Some(c) = cx.one_child(casedef, "constantsdef")? {
+        cx.check(c, &[], &["gravity"])?;
+        if let Some(g) = cx.one_child(c, "gravity")? {
+            gravity = cx.point(g, &[])?;
+        }
+    }
+
+    // Geometry.
+    let geo = cx.req_child(casedef, "geometry")?;
+    cx.check(geo, &[], &["definition", "commands"])?;
+    let def = cx.req_child(geo, "definition")?;
+    cx.check(def, &["dp"], &["pointmin", "pointmax"])?;
+    let dp = cx.req_f64(def, "dp")?;
+    if dp <= 0.0 {
+        return Err(cx.err(def, format!("dp = {dp}: the particle spacing must be positive")));
+    }
+    let pmin_el = cx.req_child(def, "pointmin")?;
+    let pmax_el = cx.req_child(def, "pointmax")?;
+    let pointmin = cx.point(pmin_el, &[])?;
+    let pointmax = cx.point(pmax_el, &[])?;
+    let (ymin, ymax) = (cx.opt_f64(pmin_el, "y")?.unwrap_or(0.0), cx.opt_f64(pmax_el, "y")?.unwrap_or(0.0));
+    if ymin != ymax {
+        return Err(cx.err(
+            pmax_el,
+            format!("pointmin.y = {ymin} differs from pointmax.y = {ymax}: that is a 3D case, and this version builds 2D (x-z) lattices only"),
+        ));
+    }
+    for d in 0..2 {
+        if pointmax[d] <= pointmin[d] {
+            let axis = ["x", "z"][d];
+            return Err(cx.err(pmax_el, format!("pointmax.{axis} = {} must exceed pointmin.{axis} = {}", pointmax[d], pointmin[d])));
+        }
+    }
+    let cmds = cx.req_child(geo, "commands")?;
+    cx.check(cmds, &[], &["mainlist"])?;
+    let main = cx.req_child(cmds, "mainlist")?;
+    cx.check(main, &[], &["setmksolid", "setdrawmode", "drawbox", "drawpolygon", "drawcircle"])?;
+    let mut commands = Vec::new();
+    for c in &main.children {
+        commands.push(match c.name.as_str() {
+            "setmksolid" => {
+                cx.check(c, &["mk"], &[])?;
+                let mk = cx.u32_attr(c, "mk")?.ok_or_else(|| cx.err(c, "missing attribute 'mk'".into()))?;
+                Command::SetMkSolid { mk }
+            }
+            "setdrawmode" => {
+                cx.check(c, &["mode"], &[])?;
+                match cx.req_str(c, "mode")? {
+                    "full" => Command::SetDrawMode { void: false },
+                    "void" => Command::SetDrawMode { void: true },
+                    m => return Err(cx.err(c, format!("mode = '{m}': expected full or void"))),
+                }
+            }
+            "drawbox" => {
+                cx.check(c, &[], &["point", "size"])?;
+                let p = cx.point(cx.req_child(c, "point")?, &[])?;
+                let s_el = cx.req_child(c, "size")?;
+                let s = cx.point(s_el, &[])?;
+                if s[0] <= 0.0 || s[1] <= 0.0 {
+                    return Err(cx.err(s_el, format!("box size ({}, {}) must be positive in x and z", s[0], s[1])));
+                }
+                Command::Draw { shape: Shape::Box { min: p, max: [p[0] + s[0], p[1] + s[1]] }, line: c.line }
+            }
+            "drawpolygon" => {
+                cx.check(c, &[], &["point"])?;
+                let pts = c.children.iter().map(|p| cx.point(p, &[])).collect::<R<Vec<_>>>()?;
+                if pts.len() < 3 {
+                    return Err(cx.err(c, format!("a polygon needs at least 3 <point> vertices, found {}", pts.len())));
+                }
+                Command::Draw { shape: Shape::Polygon { points: pts }, line: c.line }
+            }
+            "drawcircle" => {
+                cx.check(c, &["radius"], &["point"])?;
+                let center = cx.point(cx.req_child(c, "point")?, &[])?;
+                let radius = cx.positive(c, "radius")?;
+                Command::Draw { shape: Shape::Circle { center, radius }, line: c.line }
+            }
+            _ => unreachable!("checked above"),
+        });
+    }
+
+    // Materials and solids.
+    let mats_el = cx.req_child(casedef, "materials")?;
+    cx.check(mats_el, &[], &["material"])?;
+    let mut materials: Vec<Material> = Vec::new();
+    for m in &mats_el.children {
+        cx.check(m, &["name", "E", "nu", "rho", "model", "thickness"], &[])?;
+        let name = cx.req_str(m, "name")?.to_string();
+        if materials.iter().any(|x| x.name == name) {
+            return Err(cx.err(m, format!("material '{name}' defined twice")));
+        }
+        let plane = match cx.req_str(m, "model")? {
+            s => PlaneModel::parse(s).ok_or_else(|| cx.err(m, format!("model = '{s}': expected plane_strain or plane_stress")))?,
+        };
+        let young = cx.positive(m, "E")?;
+        let poisson = cx.req_f64(m, "nu")?;
+        let (lo, hi) = plane.nu_range();
+        if poisson <= lo || poisson >= hi {
+            return Err(cx.err(m, format!("nu = {poisson} is out of range: {} needs -1 < nu < {hi}", plane.name())));
+        }
+        let density = cx.positive(m, "rho")?;
+        let thickness = match cx.attr(m, "thickness") {
+            None => 1.0,
+            Some(_) => cx.positive(m, "thickness")?,
+        };
+        materials.push(Material { name, young, poisson, density, plane, thickness });
+    }
+    if materials.is_empty() {
+        return Err(cx.err(mats_el, "no <material> defined".into()));
+    }
+    let solids_el = cx.req_child(casedef, "solids")?;
+    cx.check(solids_el, &[], &["solid"])?;
+    let mut solids = Vec::new();
+    for s in &solids_el.children {
+        cx.check(s, &["mk", "material"], &[])?;
+        let mk = cx.u32_attr(s, "mk")?.ok_or_else(|| cx.err(s, "missing attribute 'mk'".into()))?;
+        let mname = cx.req_str(s, "material")?;
+        let material = materials.iter().position(|m| m.name == mname).ok_or_else(|| {
+            cx.err(s, format!("material '{mname}' is not defined in <materials> (defined: {})", materials.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(", ")))
+        })?;
+        if solids.iter().any(|x: &SolidDef| x.mk == mk) {
+            return Err(cx.err(s, format!("mk {mk} given a material twice")));
+        }
+        solids.push(SolidDef { mk, material });
+    }
+    for c in &commands {
+        if let Command::SetMkSolid { mk } = c {
+            if !solids.iter().any(|s| s.mk == *mk) {
+                let line = main.children.iter().find(|e| e.name == "setmksolid" && cx.attr(e, "mk").map(|v| v.trim().parse::<u32>().ok()) == Some(Some(*mk))).map(|e| e.line).unwrap_or(main.line);
+                return Err(CaseError::at(file, line, "setmksolid", format!("mk {mk} has no <solid> entry giving its material")));
+            }
+        }
+    }
+
+    // Cracks.
+    let mut cracks = Vec::new();
+    if let Some(cs) = cx.one_child(casedef, "cracks")? {
+        cx.check(cs, &[], &["crack"])?;
+        for c in &cs.children {
+            cx.check(c, &["name", "method", "snap"], &["start", "tip"])?;
+            let name = cx.attr(c, "name").map(str::to_string).unwrap_or_else(|| format!("crack{}", cracks.len() + 1));
+            let method = match cx.req_str(c, "method")? {
+                "RB" => CrackMethod::RemoveBonds,
+                "RP" => CrackMethod::RemoveParticles,
+                m => return Err(cx.err(c, format!("method = '{m}': expected RB (remove bonds) or RP (remove particles)"))),
+            };
+            let start = cx.point(cx.req_child(c, "start")?, &[])?;
+            let tip = cx.point(cx.req_child(c, "tip")?, &[])?;
+            if start == tip {
+                return Err(cx.err(c, "crack start and tip coincide: a crack needs a length".into()));
+            }
+            let snap = cx.bool_attr(c, "snap", true)?;
+            cracks.push(Crack { name, method, start, tip, snap, line: c.line });
+        }
+    }
+
+    // Boundary conditions.
+    let mut boundaries = Vec::new();
+    if let Some(bs) = cx.one_child(casedef, "boundaries")? {
+        cx.check(bs, &[], &["traction", "force", "velocity", "fixed"])?;
+        for b in &bs.children {
+            let sel_attrs = ["name", "mk", "face"];
+            let sel_children = ["region", "near", "profile"];
+            let kind = match b.name.as_str() {
+                "traction" | "force" => {
+                    let mut a = sel_attrs.to_vec();
+                    a.extend(["x", "y", "z"]);
+                    cx.check(b, &a, &sel_children)?;
+                    let v = [cx.opt_f64(b, "x")?.unwrap_or(0.0), cx.opt_f64(b, "z")?.unwrap_or(0.0)];
+                    if cx.attr(b, "x").is_none() && cx.attr(b, "z").is_none() {
+                        return Err(cx.err(b, "missing value: give attribute 'x' and/or 'z'".into()));
+                    }
+                    if b.name == "traction" {
+                        BcKind::Traction { traction: v }
+                    } else {
+                        BcKind::Force { force: v }
+                    }
+                }
+                "velocity" => {
+                    let mut a = sel_attrs.to_vec();
+                    a.extend(["x", "y", "z"]);
+                    cx.check(b, &a, &sel_children)?;
+                    let v = [cx.opt_f64(b, "x")?, cx.opt_f64(b, "z")?];
+                    if v[0].is_none() && v[1].is_none() {
+                        return Err(cx.err(b, "missing value: give attribute 'x' and/or 'z' (a component left out is free)".into()));
+                    }
+                    BcKind::Velocity { velocity: v }
+                }
+                "fixed" => {
+                    let mut a = sel_attrs.to_vec();
+                    a.push("components");
+                    cx.check(b, &a, &["region", "near"])?;
+                    let comp = cx.req_str(b, "components")?;
+                    let c: String = comp.chars().filter(|c| !c.is_whitespace() && *c != ',').collect();
+                    let components = match c.as_str() {
+                        "x" => [true, false],
+                        "z" => [false, true],
+                        "xz" | "zx" => [true, true],
+                        _ => return Err(cx.err(b, format!("components = '{comp}': expected x, z or xz"))),
+                    };
+                    BcKind::Fixed { components }
+                }
+                _ => unreachable!("checked above"),
+            };
+            let name = cx.attr(b, "name").map(str::to_string).unwrap_or_else(|| format!("{}{}", b.name, boundaries.len() + 1));
+            let selection = parse_selection(&cx, b)?;
+            let profile = match cx.one_child(b, "profile")? {
+                None => Profile::Constant,
+                Some(p) => parse_profile(&cx, p)?,
+            };
+            boundaries.push(BoundaryCondition { name, kind, selection, profile, line: b.line });
+        }
+    }
+
+    // Execution.
+    let exe = cx.req_child(&root, "execution")?;
+    cx.check(exe, &[], &["special", "parameters"])?;
+    let mut relaxation = None;
+    let mut probes = None;
+    if let Some(sp) = cx.one_child(exe, "special")? {
+        cx.check(sp, &[], &["relaxation", "probes"])?;
+        if let Some(r) = cx.one_child(sp, "relaxation")? {
+            cx.check(r, &["coefficient", "tolerance", "check_every", "stop"], &[])?;
+            let coefficient = match cx.attr(r, "coefficient") {
+                None | Some("adaptive") | Some("auto") => None,
+                Some(_) => Some(cx.positive(r, "coefficient")?),
+            };
+            let tolerance = match cx.attr(r, "tolerance") {
+                None => 1e-5,
+                Some(_) => cx.positive(r, "tolerance")?,
+            };
+            let check_every = match cx.u32_attr(r, "check_every")? {
+                None => 50,
+                Some(0) => return Err(cx.err(r, "check_every must be at least 1".into())),
+                Some(n) => n as usize,
+            };
+            relaxation = Some(Relaxation { coefficient, tolerance, check_every, stop: cx.bool_attr(r, "stop", true)? });
+        }
+        if let Some(p) = cx.one_child(sp, "probes")? {
+            cx.check(p, &["interval"], &["probe"])?;
+            let interval = cx.opt_f64(p, "interval")?.unwrap_or(0.0);
+            if interval < 0.0 {
+                return Err(cx.err(p, "interval must be >= 0 (0 samples every step)".into()));
+            }
+            let mut points = Vec::new();
+            for q in &p.children {
+                let pos = cx.point(q, &["name"])?;
+                let name = cx.attr(q, "name").map(str::to_string).unwrap_or_else(|| format!("p{}", points.len() + 1));
+                if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+                    return Err(cx.err(q, format!("probe name '{name}' must use letters, digits, '_' or '-' (it names a file)")));
+                }
+                points.push(ProbePoint { name, pos });
+            }
+            if points.is_empty() {
+                return Err(cx.err(p, "<probes> has no <probe>".into()));
+            }
+            probes = Some(Probes { interval, points });
+        }
+    }
+    let params = cx.req_child(exe, "parameters")?;
+    cx.check(params, &[], &["parameter"])?;
+    let mut map: BTreeMap<&str, (&Element, &str)> = BTreeMap::new();
+    const KEYS: [&str; 4] = ["TimeMax", "TimeOut", "DtSafety", "Dt"];
+    for p in &params.children {
+        cx.check(p, &["key", "value"], &[])?;
+        let key = cx.req_str(p, "key")?;
+        if !KEYS.contains(&key) {
+            return Err(cx.err(p, format!("unknown parameter key '{key}' (expected one of: {})", KEYS.join(", "))));
+        }
+        let val = cx.req_str(p, "value")?;
+        if map.insert(key, (p, val)).is_some() {
+            return Err(cx.err(p, format!("parameter '{key}' given twice")));
+        }
+    }
+    let get = |key: &str| -> R<Option<f64>> {
+        match map.get(key) {
+            None => Ok(None),
+            Some((el, v)) => {
+                if *v == "auto" && key == "Dt" {
+                    return Ok(None);
+                }
+                let x = cx.num(el, "value", v)?;
+                if x <= 0.0 {
+                    return Err(cx.err(el, format!("parameter {key} = {x} must be positive")));
+                }
+                Ok(Some(x))
+            }
+        }
+    };
+    let time_max = get("TimeMax")?.ok_or_else(|| cx.err(params, "missing <parameter key=\"TimeMax\">".into()))?;
+    let time_out = get("TimeOut")?.ok_or_else(|| cx.err(params, "missing <parameter key=\"TimeOut\">".into()))?;
+    let dt_safety = get("DtSafety")?.unwrap_or(0.8);
+    if dt_safety > 1.0 {
+        let (el, _) = map["DtSafety"];
+        return Err(cx.err(el, format!("DtSafety = {dt_safety} must lie in (0, 1]: above 1 the explicit step is unstable (use key Dt to force a step)")));
+    }
+    let exec = ExecParams { time_max, time_out, dt_safety, dt_fixed: get("Dt")? };
+
+    let resolved = match cx.one_child(&root, "resolved")? {
+        None => None,
+        Some(r) => {
+            cx.check(r, &["particles", "bonds", "dt_crit", "generator"], &[])?;
+            Some(Resolved {
+                particles: cx.u32_attr(r, "particles")?.unwrap_or(0) as usize,
+                bonds: cx.u32_attr(r, "bonds")?.unwrap_or(0) as usize,
+                dt_crit: cx.req_f64(r, "dt_crit")?,
+            })
+        }
+    };
+
+    let name = cx
+        .attr(&root, "name")
+        .map(str::to_string)
+        .unwrap_or_else(|| Path::new(file).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default());
+    let vars = var_order.iter().map(|k| (k.clone(), vars[k].clone())).collect();
+    let case = Case { file: file.to_string(), name, vars, dp, pointmin, pointmax, gravity, commands, materials, solids, cracks, boundaries, relaxation, probes, exec, resolved };
+    Ok((case, root))
+}
+
+fn parse_selection(cx: &Ctx, b: &Element) -> R<Selection> {
+    let mk = cx.u32_attr(b, "mk")?;
+    let face = match cx.attr(b, "face") {
+        None => None,
+        Some(f) => Some(Face::parse(f).ok_or_else(|| cx.err(b, format!("face = '{f}': expected xmin, xmax, zmin or zmax")))?),
+    };
+    let region = match cx.one_child(b, "region")? {
+        None => None,
+        Some(r) => {
+            cx.check(r, &[], &["pointmin", "pointmax"])?;
+            let lo = cx.point(cx.req_child(r, "pointmin")?, &[])?;
+            let hi = cx.point(cx.req_child(r, "pointmax")?, &[])?;
+            if hi[0] < lo[0] || hi[1] < lo[1] {
+                return Err(cx.err(r, "region pointmax must not be below pointmin".into()));
+            }
+            Some((lo, hi))
+        }
+    };
+    let near = match cx.one_child(b, "near")? {
+        None => None,
+        Some(n) => Some(cx.point(n, &[])?),
+    };
+    Ok(Selection { mk, face, region, near })
+}
+
+fn parse_profile(cx: &Ctx, p: &Element) -> R<Profile> {
+    cx.check(p, &["type", "start", "duration", "saturate", "file"], &["point"])?;
+    let start = cx.opt_f64(p, "start")?.unwrap_or(0.0);
+    let prof = match cx.req_str(p, "type")? {
+        "constant" => Profile::Constant,
+        "step" => Profile::Step { start },
+        "ramp" => Profile::Ramp { start, duration: cx.positive(p, "duration")?, saturate: cx.bool_attr(p, "saturate", true)? },
+        "table" => {
+            let mut points = Vec::new();
+            if let Some(f) = cx.attr(p, "file") {
+                let path = cx.dir.join(f);
+                let shown = path.display().to_string();
+                let text = std::fs::read_to_string(&path).map_err(|e| cx.err(p, format!("cannot read profile file '{shown}': {e}")))?;
+                for (i, line) in text.lines().enumerate() {
+                    let l = line.trim();
+                    if l.is_empty() || l.starts_with('#') || (i == 0 && l.chars().next().is_some_and(|c| c.is_alphabetic())) {
+                        continue;
+                    }
+                    let cols: Vec<&str> = l.split([',', ';', ' ', '\t']).filter(|s| !s.is_empty()).collect();
+                    let parse = |s: &str| s.parse::<f64>().ok().filter(|x| x.is_finite());
+                    match (cols.first().and_then(|s| parse(s)), cols.get(1).and_then(|s| parse(s))) {
+                        (Some(t), Some(v)) if cols.len() == 2 => points.push((t, v)),
+                        _ => return Err(CaseError::at(&shown, i + 1, "", format!("expected two numbers 'time,factor', found '{l}'"))),
+                    }
+                }
+            } else {
+                for q in &p.children {
+                    cx.check(q, &["t", "v"], &[])?;
+                    points.push((cx.req_f64(q, "t")?, cx.req_f64(q, "v")?));
+                }
+            }
+            if points.is_empty() {
+                return Err(cx.err(p, "a table profile needs <point t v/> children or a file".into()));
+            }
+            if points.windows(2).any(|w| w[1].0 <= w[0].0) {
+                return Err(cx.err(p, "table profile times must increase strictly".into()));
+            }
+            Profile::Table { points }
+        }
+        t => return Err(cx.err(p, format!("type = '{t}': expected constant, step, ramp or table"))),
+    };
+    if !matches!(prof, Profile::Table { .. }) && !p.children.is_empty() {
+        return Err(CaseError::at(cx.file, p.children[0].line, &p.children[0].name, "only a table profile takes <point> children".into()));
+    }
+    Ok(prof)
+}

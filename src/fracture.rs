@@ -1,0 +1,67 @@
+//! Fracture mechanics read off the lattice: crack-front particles and the
+//! mode-I stress intensity factor K_I = c sigma_1 sqrt(pi Dp) (paper Eq. 5, 6).
+
+use crate::backend::SolidFields;
+use crate::case::Case;
+use crate::gen::{crack::crack_front_particles, snapped_crack, SnappedCrack};
+use crate::model::particles::SolidParticles;
+
+/// A crack with its front particles.
+#[derive(Clone, Debug)]
+pub struct CrackFront {
+    /// The crack as placed on the lattice.
+    pub crack: SnappedCrack,
+    /// Crack-front particles (RB: two at +-45 deg; RP: one ahead of the tip).
+    pub particles: Vec<usize>,
+}
+
+/// Crack fronts of every crack of the case.
+pub fn crack_fronts(case: &Case, p: &SolidParticles) -> Vec<CrackFront> {
+    case.cracks
+        .iter()
+        .map(|c| {
+            let crack = snapped_crack(c, case.dp);
+            let particles = crack_front_particles(p, &crack);
+            CrackFront { crack, particles }
+        })
+        .collect()
+}
+
+/// K_I of a crack: the largest sigma_1 over its front particles times
+/// c sqrt(pi Dp); returns (K_I, particle used, sigma_1).
+pub fn stress_intensity(front: &CrackFront, fields: &SolidFields, dp: f64) -> (f64, usize, f64) {
+    let (i, s1) = front
+        .particles
+        .iter()
+        .map(|&i| (i, fields.sigma1(i)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("a crack front has at least one particle");
+    (front.crack.method.sif_factor() * s1 * (std::f64::consts::PI * dp).sqrt(), i, s1)
+}
+
+/// Tada's edge-crack geometry factor F(a/W) (paper Eq. 22).
+pub fn tada_edge_crack_factor(a_over_w: f64) -> f64 {
+    let b = std::f64::consts::PI * a_over_w / 2.0;
+    (b.tan() / b).sqrt() * (0.752 + 2.02 * a_over_w + 0.37 * (1.0 - b.sin()).powi(3)) / b.cos()
+}
+
+/// K_I of a single-edge-notch bend specimen with span 4W (paper Eq. 30).
+pub fn senb_sif(p: f64, b: f64, w: f64, a: f64) -> f64 {
+    let r = a / w;
+    4.0 * p / b * (std::f64::consts::PI / w).sqrt()
+        * (1.6 * r.powf(0.5) - 2.6 * r.powf(1.5) + 12.3 * r.powf(2.5) - 21.2 * r.powf(3.5) + 21.8 * r.powf(4.5))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn reference_values_of_the_paper() {
+        // validation-cases.md: F(0.2) = 1.36666, K = 0.7660 MPa sqrt(m); SENB 0.52204 Pa sqrt(m).
+        assert!((tada_edge_crack_factor(0.2) - 1.36666).abs() < 1e-4);
+        let k = 10e6 * (std::f64::consts::PI * 1e-3).sqrt() * tada_edge_crack_factor(0.2);
+        assert!((k / 1e6 - 0.7660).abs() < 5e-4, "{k}");
+        assert!((senb_sif(0.02, 1.0, 0.04, 0.01) - 0.52204).abs() < 5e-5);
+        assert!((crate::case::CrackMethod::RemoveBonds.sif_factor() - 0.951).abs() < 1e-3);
+    }
+}

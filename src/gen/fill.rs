@@ -1,0 +1,128 @@
+//! Lattice fill: sites at cell centres `((i + 1/2) dp, (k + 1/2) dp)`, anchored
+//! at the origin of coordinates, inside the domain `[pointmin, pointmax]`.
+
+use super::crack::{self, apply_cracks};
+use crate::case::{Case, CaseError, Command};
+use crate::model::lattice::{NO_NEIGHBOUR, SLOTS, SLOT_OFFSETS};
+use crate::model::particles::SolidParticles;
+use std::collections::HashMap;
+
+/// Occupied lattice sites after the geometry commands: (cell, mk), in row order
+/// (z, then x).
+pub fn fill_lattice(case: &Case) -> Result<Vec<([i32; 2], u32)>, CaseError> {
+    let dp = case.dp;
+    // Cell index range whose centres lie inside the domain.
+    let lo = [0, 1].map(|d| (case.pointmin[d] / dp - 0.5).ceil() as i64);
+    let hi = [0, 1].map(|d| (case.pointmax[d] / dp - 0.5).floor() as i64);
+    let n = [0, 1].map(|d| (hi[d] - lo[d] + 1).max(0));
+    let total = n[0] as u128 * n[1] as u128;
+    if total > 400_000_000 {
+        return Err(CaseError::file(&case.file, format!("domain of {} x {} lattice cells at dp = {dp} is too large (limit 4e8 cells)", n[0], n[1])));
+    }
+    let (nx, nz) = (n[0] as usize, n[1] as usize);
+    // 0 = empty, mk + 1 otherwise.
+    let mut grid = vec![0u32; nx * nz];
+    let mut mk: Option<u32> = None;
+    let mut void = false;
+    for c in &case.commands {
+        match c {
+            Command::SetMkSolid { mk: m } => mk = Some(*m),
+            Command::SetDrawMode { void: v } => void = *v,
+            Command::Draw { shape, line } => {
+                let Some(m) = mk.or(if void { Some(0) } else { None }) else {
+                    return Err(CaseError::at(&case.file, *line, "mainlist", "a shape is drawn before any <setmksolid>: which group should it fill?".into()));
+                };
+                let (bmin, bmax) = shape.bounds();
+                let i0 = ((bmin[0] / dp - 0.5).floor() as i64).max(lo[0]);
+                let i1 = ((bmax[0] / dp - 0.5).ceil() as i64).min(hi[0]);
+                let k0 = ((bmin[1] / dp - 0.5).floor() as i64).max(lo[1]);
+                let k1 = ((bmax[1] / dp - 0.5).ceil() as i64).min(hi[1]);
+                for k in k0..=k1 {
+                    for i in i0..=i1 {
+                        let p = [(i as f64 + 0.5) * dp, (k as f64 + 0.5) * dp];
+                        if shape.contains(p) {
+                            let idx = (k - lo[1]) as usize * nx + (i - lo[0]) as usize;
+                            grid[idx] = if void { 0 } else { m + 1 };
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut sites = Vec::new();
+    for k in 0..nz {
+        for i in 0..nx {
+            let g = grid[k * nx + i];
+            if g != 0 {
+                sites.push(([(i as i64 + lo[0]) as i32, (k as i64 + lo[1]) as i32], g - 1));
+            }
+        }
+    }
+    if sites.is_empty() {
+        return Err(CaseError::file(
+            &case.file,
+            format!("empty geometry: the commands place no particle inside pointmin..pointmax at dp = {dp} (check the shapes, the domain and setdrawmode)"),
+        ));
+    }
+    Ok(sites)
+}
+
+/// Builds the particle set of a case: fill, RP cracks, bonds, RB cracks.
+pub fn build_particles(case: &Case) -> Result<SolidParticles, CaseError> {
+    let sites = fill_lattice(case)?;
+    let dp = case.dp;
+    let mut p = SolidParticles { dp, ..Default::default() };
+    for (cell, mk) in &sites {
+        let mat = case.solids.iter().find(|s| s.mk == *mk).map(|s| s.material).ok_or_else(|| {
+            CaseError::file(&case.file, format!("mk {mk} has particles but no <solid mk=\"{mk}\" material=\"...\"/>"))
+        })?;
+        p.pos.push([(cell[0] as f64 + 0.5) * dp, (cell[1] as f64 + 0.5) * dp]);
+        p.cell.push(*cell);
+        p.mk.push(*mk);
+        p.material.push(mat as u32);
+    }
+    // Cracks that remove particles go first, then bonds are built, then bonds are cut.
+    let removed = crack::particles_removed_by_cracks(case, &p)?;
+    if !removed.is_empty() {
+        let keep: Vec<bool> = (0..p.len()).map(|i| !removed.contains(&i)).collect();
+        let mut q = SolidParticles { dp, ..Default::default() };
+        for i in 0..p.len() {
+            if keep[i] {
+                q.pos.push(p.pos[i]);
+                q.cell.push(p.cell[i]);
+                q.mk.push(p.mk[i]);
+                q.material.push(p.material[i]);
+            }
+        }
+        p = q;
+    }
+    if p.is_empty() {
+        return Err(CaseError::file(&case.file, "the cracks remove every particle".into()));
+    }
+    build_bonds(&mut p);
+    apply_cracks(case, &mut p)?;
+    // Paper Eq. 8: N_b counts the bonds at the start of the simulation, after
+    // the initial cracks were cut.
+    p.initial = p.intact.clone();
+    Ok(p)
+}
+
+/// Connects every particle to the occupied sites around it (all slots).
+pub fn build_bonds(p: &mut SolidParticles) {
+    let index: HashMap<[i32; 2], u32> = p.cell.iter().enumerate().map(|(i, c)| (*c, i as u32)).collect();
+    p.nbr = Vec::with_capacity(p.len());
+    p.intact = Vec::with_capacity(p.len());
+    for c in &p.cell {
+        let mut nb = [NO_NEIGHBOUR; SLOTS];
+        let mut mask = 0u32;
+        for (s, (di, dk)) in SLOT_OFFSETS.iter().enumerate() {
+            if let Some(&j) = index.get(&[c[0] + di, c[1] + dk]) {
+                nb[s] = j;
+                mask |= 1 << s;
+            }
+        }
+        p.nbr.push(nb);
+        p.intact.push(mask);
+    }
+    p.initial = p.intact.clone();
+}

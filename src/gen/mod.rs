@@ -1,0 +1,12 @@
+//! Case -> particles: the lattice fill of the geometry commands, the bonds,
+//! the initial cracks (RB/RP) and the particle selections of boundary
+//! conditions and probes.
+
+pub mod crack;
+pub mod fill;
+pub mod selection;
+pub mod summary;
+
+pub use crack::{apply_cracks, snapped_crack, SnappedCrack};
+pub use fill::{build_particles, fill_lattice};
+pub use selection::select;

@@ -1,0 +1,103 @@
+//! What gencase writes besides the particle file: the resolved case and the
+//! VTK files for a first look in ParaView.
+
+use crate::case::xml::{to_xml, Element};
+use crate::io::vtk::{write_vtu, Field};
+use crate::model::lattice::{NO_NEIGHBOUR, SLOTS};
+use crate::model::particles::SolidParticles;
+use std::path::Path;
+
+/// Serialises the resolved case: the tree with variables applied, absolute
+/// profile file names, and a `<resolved>` element with the computed values.
+pub fn resolved_case_xml(tree: &Element, case_dir: &Path, particles: usize, bonds: usize, dt_crit: f64) -> String {
+    let mut t = tree.clone();
+    absolutise_files(&mut t, case_dir);
+    t.children.retain(|c| c.name != "resolved");
+    t.children.push(Element {
+        name: "resolved".into(),
+        attrs: vec![
+            ("particles".into(), particles.to_string()),
+            ("bonds".into(), bonds.to_string()),
+            ("dt_crit".into(), format!("{dt_crit:e}")),
+            ("generator".into(), format!("gencase {}", env!("CARGO_PKG_VERSION"))),
+            ("comment".into(), "computed by gencase; the solver checks the particle file against it".into()),
+        ],
+        children: Vec::new(),
+        line: 0,
+    });
+    to_xml(&t)
+}
+
+fn absolutise_files(el: &mut Element, dir: &Path) {
+    if el.name == "profile" {
+        for (k, v) in el.attrs.iter_mut() {
+            if k == "file" {
+                let p = dir.join(&*v);
+                *v = std::fs::canonicalize(&p).unwrap_or(p).display().to_string();
+            }
+        }
+    }
+    for c in el.children.iter_mut() {
+        absolutise_files(c, dir);
+    }
+}
+
+/// Writes the initial particles (mk, material, bond count) to a `.vtu`.
+pub fn write_initial_vtu(path: &Path, p: &SolidParticles) -> Result<(), String> {
+    let pts: Vec<[f64; 3]> = p.pos.iter().map(|q| [q[0], 0.0, q[1]]).collect();
+    write_vtu(
+        path,
+        &pts,
+        vec![
+            Field::Int("Mk".into(), p.mk.iter().map(|&m| m as i32).collect()),
+            Field::Int("Material".into(), p.material.iter().map(|&m| m as i32).collect()),
+            Field::Int("Bonds".into(), p.initial.iter().map(|m| m.count_ones() as i32).collect()),
+        ],
+    )
+}
+
+/// Lattice bonds that the initial cracks removed, as (i, j) pairs.
+pub fn removed_bonds(p: &SolidParticles) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    for i in 0..p.len() {
+        for s in 0..SLOTS {
+            let j = p.nbr[i][s];
+            if j != NO_NEIGHBOUR && (j as usize) > i && p.intact[i] & (1 << s) == 0 {
+                out.push((i, j as usize));
+            }
+        }
+    }
+    out
+}
+
+/// Writes the removed bonds as line cells to a legacy-free `.vtu` (ParaView
+/// shows the crack as the set of cut bonds).
+pub fn write_removed_bonds_vtu(path: &Path, p: &SolidParticles, bonds: &[(usize, usize)]) -> Result<(), String> {
+    use vtkio::model::*;
+    let pts: Vec<f32> = bonds.iter().flat_map(|&(i, j)| [p.pos[i][0] as f32, 0.0, p.pos[i][1] as f32, p.pos[j][0] as f32, 0.0, p.pos[j][1] as f32]).collect();
+    let n = bonds.len() as u64;
+    let vtk = Vtk {
+        version: Version::new_xml(1, 0),
+        title: String::new(),
+        byte_order: ByteOrder::LittleEndian,
+        file_path: None,
+        data: DataSet::inline(UnstructuredGridPiece {
+            points: pts.into(),
+            cells: Cells {
+                cell_verts: VertexNumbers::XML { connectivity: (0..2 * n).collect(), offsets: (1..=n).map(|k| 2 * k).collect() },
+                types: vec![CellType::Line; bonds.len()],
+            },
+            data: Attributes::new(),
+        }),
+    };
+    let file = vtk.try_into_xml_format(vtkio::xml::Compressor::ZLib, 5).map_err(|e| format!("{}: {e}", path.display()))?;
+    file.export(path).map_err(|e| format!("{}: cannot write: {e}", path.display()))
+}
+
+/// Sanity check of an output directory name given by the user.
+pub fn check_out_dir(dir: &Path) -> Result<(), String> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(format!("{}: exists and is not a directory", dir.display()));
+    }
+    Ok(())
+}

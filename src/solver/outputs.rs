@@ -1,0 +1,140 @@
+//! Writers of a run directory: `data/Part_NNNN.bin`, `vtk/Part_NNNN.vtu`,
+//! `Part.pvd`, `Run.csv` and `Probe_<name>.csv`.
+
+use crate::backend::{Energies, SolidFields};
+use crate::io::snapshot::{self, Snapshot};
+use crate::io::vtk::{self, Field};
+use crate::model::particles::{damage_of, SolidParticles};
+use crate::stages::bond::principal_stresses;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// The VTK fields of a snapshot (names as in ParaView).
+pub fn vtk_fields(p: &SolidParticles, f: &SolidFields) -> Vec<Field> {
+    let n = p.len();
+    let s1: Vec<f64> = (0..n).map(|i| principal_stresses(f.stress[i]).0).collect();
+    vec![
+        Field::Vector("Displacement".into(), f.u.iter().map(|u| [u[0], 0.0, u[1]]).collect()),
+        Field::Vector("Velocity".into(), f.v.iter().map(|v| [v[0], 0.0, v[1]]).collect()),
+        Field::Tensor(
+            "Stress".into(),
+            f.stress.iter().map(|s| [s[0], 0.0, s[2], 0.0, 0.0, 0.0, s[2], 0.0, s[1]]).collect(),
+        ),
+        Field::Scalar("Sigma1".into(), s1),
+        Field::Scalar("Damage".into(), (0..n).map(|i| damage_of(p.initial[i], f.intact[i])).collect()),
+        Field::Int("Mk".into(), p.mk.iter().map(|&m| m as i32).collect()),
+    ]
+}
+
+/// Current positions (x, 0, z) of the particles.
+pub fn current_points(p: &SolidParticles, u: &[[f64; 2]]) -> Vec<[f64; 3]> {
+    p.pos.iter().zip(u).map(|(x, d)| [x[0] + d[0], 0.0, x[1] + d[1]]).collect()
+}
+
+/// Output writers of one run.
+pub struct RunWriter {
+    dir: PathBuf,
+    pvd: Vec<(f64, String)>,
+    run_csv: BufWriter<File>,
+    /// Number of snapshots written.
+    pub outputs: u32,
+    /// Path of the last complete snapshot.
+    pub last_snapshot: Option<PathBuf>,
+}
+
+impl RunWriter {
+    /// Creates `data/`, `vtk/` and `Run.csv` under `dir` (removing old outputs).
+    pub fn new(dir: &Path) -> std::io::Result<Self> {
+        for sub in ["data", "vtk"] {
+            let d = dir.join(sub);
+            if d.exists() {
+                std::fs::remove_dir_all(&d)?;
+            }
+            std::fs::create_dir_all(&d)?;
+        }
+        for old in std::fs::read_dir(dir)?.flatten() {
+            let name = old.file_name().to_string_lossy().into_owned();
+            if name.starts_with("Probe_") && name.ends_with(".csv") || name == "Run.summary" {
+                std::fs::remove_file(old.path())?;
+            }
+        }
+        let mut run_csv = BufWriter::new(File::create(dir.join("Run.csv"))?);
+        writeln!(run_csv, "time [s],step,dt [s],kinetic_energy [J],strain_energy [J],residual [-],damping [1/s],wall_time [s]")?;
+        run_csv.flush()?;
+        Ok(Self { dir: dir.to_path_buf(), pvd: Vec::new(), run_csv, outputs: 0, last_snapshot: None })
+    }
+
+    /// Writes snapshot, VTK and a Run.csv row.
+    #[allow(clippy::too_many_arguments)]
+    pub fn output(
+        &mut self,
+        p: &SolidParticles,
+        fields: SolidFields,
+        energies: Energies,
+        time: f64,
+        step: u64,
+        dt: f64,
+        residual: f64,
+        damping: f64,
+        wall: f64,
+        precision: &str,
+    ) -> Result<(), String> {
+        let idx = self.outputs;
+        let name = format!("Part_{idx:04}");
+        let vtu = format!("vtk/{name}.vtu");
+        vtk::write_vtu(&self.dir.join(&vtu), &current_points(p, &fields.u), vtk_fields(p, &fields))?;
+        let snap = Snapshot { index: idx, time, step, precision: precision.to_string(), fields };
+        let path = self.dir.join("data").join(format!("{name}.bin"));
+        crate::io::write_atomic(&path, &snapshot::encode(&snap)).map_err(|e| format!("{}: {e}", path.display()))?;
+        self.pvd.push((time, vtu));
+        vtk::write_pvd(&self.dir.join("Part.pvd"), &self.pvd).map_err(|e| format!("Part.pvd: {e}"))?;
+        writeln!(self.run_csv, "{time:.9e},{step},{dt:.6e},{:.9e},{:.9e},{residual:.6e},{damping:.6e},{wall:.3}", energies.kinetic, energies.strain)
+            .and_then(|_| self.run_csv.flush())
+            .map_err(|e| format!("Run.csv: {e}"))?;
+        self.outputs += 1;
+        self.last_snapshot = Some(path);
+        Ok(())
+    }
+}
+
+/// One CSV per probe.
+pub struct ProbeWriter {
+    files: Vec<BufWriter<File>>,
+}
+
+impl ProbeWriter {
+    /// Creates `Probe_<name>.csv` files with headers naming the sampled particle.
+    pub fn new(dir: &Path, probes: &[(String, [f64; 2], usize, [f64; 2])]) -> std::io::Result<Self> {
+        let mut files = Vec::new();
+        for (name, want, idx, at) in probes {
+            let mut f = BufWriter::new(File::create(dir.join(format!("Probe_{name}.csv")))?);
+            writeln!(
+                f,
+                "# probe {name} at x = {:e} m, z = {:e} m: nearest particle {idx} at x = {:e} m, z = {:e} m",
+                want[0], want[1], at[0], at[1]
+            )?;
+            writeln!(f, "time [s],ux [m],uz [m],sxx [Pa],szz [Pa],sxz [Pa],sigma1 [Pa]")?;
+            files.push(f);
+        }
+        Ok(Self { files })
+    }
+
+    /// Appends one sample per probe.
+    pub fn write(&mut self, time: f64, samples: &[([f64; 2], [f64; 3])]) -> Result<(), String> {
+        for (f, (u, s)) in self.files.iter_mut().zip(samples) {
+            let s1 = principal_stresses(*s).0;
+            writeln!(f, "{time:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}", u[0], u[1], s[0], s[1], s[2], s1)
+                .map_err(|e| format!("probe CSV: {e}"))?;
+        }
+        Ok(())
+    }
+
+    /// Flushes all files.
+    pub fn flush(&mut self) -> Result<(), String> {
+        for f in &mut self.files {
+            f.flush().map_err(|e| format!("probe CSV: {e}"))?;
+        }
+        Ok(())
+    }
+}

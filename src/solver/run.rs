@@ -1,0 +1,314 @@
+//! The solver's time loop.
+
+use super::boundary::BoundarySetup;
+use super::outputs::{ProbeWriter, RunWriter};
+use crate::backend::cpu::CpuSolid;
+use crate::backend::{ForceInput, IntegrateInput, SolidBackend};
+use crate::case::Case;
+use crate::gen::select;
+use crate::model::particles::SolidParticles;
+use crate::model::real::{Precision, Real};
+use crate::stages::{Stage, StagePlan};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// How to run.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Directory written by gencase (holds `case.xml` and `particles.lpm`).
+    pub case_dir: PathBuf,
+    /// Where outputs go (default: `case_dir`).
+    pub out_dir: PathBuf,
+    /// Arithmetic precision.
+    pub precision: Precision,
+    /// Worker threads (0 = all cores).
+    pub threads: usize,
+    /// No progress bar and only warnings.
+    pub quiet: bool,
+}
+
+/// What a finished run reports.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSummary {
+    /// Steps taken.
+    pub steps: u64,
+    /// Final time \[s\].
+    pub time: f64,
+    /// Time step \[s\].
+    pub dt: f64,
+    /// Wall time of the time loop \[s\].
+    pub wall: f64,
+    /// Particles.
+    pub particles: usize,
+    /// Particle-bond pairs (each bond counted from both ends).
+    pub particle_bonds: usize,
+    /// Snapshots written.
+    pub outputs: u32,
+    /// Dynamic relaxation: converged (step, residual), if it did.
+    pub converged: Option<(u64, f64)>,
+    /// Last relative residual measured (NaN without relaxation).
+    pub residual: f64,
+}
+
+impl RunSummary {
+    /// Particle-bond updates per second.
+    pub fn bond_updates_per_s(&self) -> f64 {
+        self.particle_bonds as f64 * self.steps as f64 / self.wall.max(1e-12)
+    }
+}
+
+/// Reads a gencase directory and runs it; writes every output under `out_dir`.
+pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
+    let case_path = opts.case_dir.join("case.xml");
+    let part_path = opts.case_dir.join("particles.lpm");
+    if !case_path.exists() {
+        return Err(format!("{}: not found: is '{}' a directory written by gencase?", case_path.display(), opts.case_dir.display()));
+    }
+    let case = crate::case::read_case(&case_path, &[]).map_err(|e| e.to_string())?;
+    let particles = crate::io::particle_file::read(&part_path).map_err(|e| e.to_string())?;
+    if let Some(r) = &case.resolved {
+        if r.particles != particles.len() {
+            return Err(format!(
+                "{}: holds {} particles but {} records {}: the two files come from different gencase runs",
+                part_path.display(),
+                particles.len(),
+                case_path.display(),
+                r.particles
+            ));
+        }
+    }
+    if let Some(m) = particles.material.iter().find(|&&m| m as usize >= case.materials.len()) {
+        return Err(format!("{}: material index {m} but the case defines {} materials", part_path.display(), case.materials.len()));
+    }
+    std::fs::create_dir_all(&opts.out_dir).map_err(|e| format!("{}: cannot create output directory: {e}", opts.out_dir.display()))?;
+    let threads = if opts.threads == 0 { std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1) } else { opts.threads };
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| format!("cannot start {threads} threads: {e}"))?;
+    pool.install(|| match opts.precision {
+        Precision::F32 => run_with::<f32>(&case, &particles, opts, threads),
+        Precision::F64 => run_with::<f64>(&case, &particles, opts, threads),
+    })
+}
+
+/// The time step the case will use and the stable bound.
+pub fn time_step(case: &Case) -> (f64, f64) {
+    let dt_crit = case.materials.iter().map(|m| m.lattice_constants(case.dp).dt_crit).fold(f64::INFINITY, f64::min);
+    (case.exec.dt_fixed.unwrap_or(case.exec.dt_safety * dt_crit), dt_crit)
+}
+
+fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads: usize) -> Result<RunSummary, String> {
+    let plan = StagePlan::for_case(case);
+    let bc = BoundarySetup::new(case, p).map_err(|e| e.to_string())?;
+    let mut solid = CpuSolid::<R>::new(case, p, &bc, threads);
+    let (dt, dt_crit) = time_step(case);
+    let c_max = case.materials.iter().map(|m| m.c_longitudinal()).fold(0.0, f64::max);
+    log::info!("case '{}': {} particles, {} bonds, dp = {:e} m", case.name, p.len(), p.intact_bond_count(), p.dp);
+    log::info!("stages: {plan}");
+    log::info!("backend: {}", solid.describe());
+    log::info!("dt = {dt:.4e} s ({:.3} x the stable {dt_crit:.4e} s), TimeMax = {:e} s, TimeOut = {:e} s", dt / dt_crit, case.exec.time_max, case.exec.time_out);
+    if dt > dt_crit {
+        log::warn!("the forced time step Dt = {dt:e} s exceeds the stable bound {dt_crit:e} s: expect the health checks to stop the run");
+    }
+    let particle_bonds: usize = p.intact.iter().map(|m| m.count_ones() as usize).sum();
+
+    let mut writer = RunWriter::new(&opts.out_dir).map_err(|e| format!("{}: cannot prepare outputs: {e}", opts.out_dir.display()))?;
+    // Probes: nearest particle of each point.
+    let probe_idx: Vec<usize> = case
+        .probes
+        .iter()
+        .flat_map(|pr| pr.points.iter())
+        .map(|q| select(p, &crate::case::Selection { near: Some(q.pos), ..Default::default() })[0])
+        .collect();
+    let mut probes = match &case.probes {
+        Some(pr) => {
+            let info: Vec<_> = pr.points.iter().zip(&probe_idx).map(|(q, &i)| (q.name.clone(), q.pos, i, p.pos[i])).collect();
+            Some(ProbeWriter::new(&opts.out_dir, &info).map_err(|e| format!("{}: {e}", opts.out_dir.display()))?)
+        }
+        None => None,
+    };
+    let probe_interval = case.probes.as_ref().map(|p| p.interval).unwrap_or(0.0);
+
+    let total_steps = (case.exec.time_max / dt).ceil() as u64;
+    let bar = if !opts.quiet && std::io::stderr().is_terminal() {
+        let b = indicatif::ProgressBar::new(total_steps);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} steps ({eta} left) {msg}")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        Some(b)
+    } else {
+        None
+    };
+
+    let relax = case.relaxation.clone();
+    let mut damping = relax.as_ref().and_then(|r| r.coefficient).unwrap_or(0.0);
+    let mut residual = f64::NAN;
+    let mut converged = None;
+    // Rounding floor detection: the best residual so far and checks since it improved.
+    // The displacement norm must also have stopped changing over the window.
+    let (mut best_residual, mut stale_checks, mut mu2_ref) = (f64::INFINITY, 0u32, 0.0f64);
+    const STALE_CHECKS: u32 = 20;
+    let eps = 1e-9 * dt;
+    let mut t = 0.0f64;
+    let mut step: u64 = 0;
+    let mut next_out = 0.0f64;
+    let mut next_probe = 0.0f64;
+    let start = Instant::now();
+
+    let tables = |t: f64| bc.tables(case, t);
+    let force_input = |t: f64, damping: f64, reductions: bool| {
+        let tb = tables(t);
+        ForceInput { loads: tb.loads, masks: tb.masks, gravity: case.gravity, damping, reductions }
+    };
+    let integrate_input = |t: f64, kick: f64, drift: f64| {
+        let tb = tables(t);
+        IntegrateInput { kick, drift, masks: tb.masks, velocity: tb.velocity }
+    };
+
+    solid.bond_sums();
+    solid.bond_force(&force_input(0.0, damping, false));
+    let health_every = 200u64;
+    loop {
+        let finished = t >= case.exec.time_max - eps || converged.is_some();
+        let output_due = step == 0 || t >= next_out - eps || finished;
+        if plan.has(Stage::Probes) && (probe_interval == 0.0 || t >= next_probe - eps) {
+            let samples = solid.sample(&probe_idx);
+            probes.as_mut().expect("probes exist").write(t, &samples)?;
+            while next_probe <= t + eps && probe_interval > 0.0 {
+                next_probe += probe_interval;
+            }
+        }
+        if output_due {
+            // Velocity at the integer time for the output, then the second half kick.
+            solid.integrate(&integrate_input(t, if step == 0 { 0.0 } else { 0.5 * dt }, 0.0));
+            if let Some(i) = solid.first_non_finite() {
+                return Err(diagnose_non_finite(case, p, i, t, step, &writer));
+            }
+            let (fields, energies) = solid.fields();
+            writer.output(p, fields, energies, t, step, dt, residual, damping, start.elapsed().as_secs_f64(), R::NAME)?;
+            log::info!(
+                "output {:4}: t = {t:.6e} s, step {step}, kinetic {:.4e} J, strain {:.4e} J{}",
+                writer.outputs - 1,
+                energies.kinetic,
+                energies.strain,
+                if relax.is_some() { format!(", residual {residual:.3e}") } else { String::new() }
+            );
+            while next_out <= t + eps {
+                next_out += case.exec.time_out;
+            }
+            if finished {
+                break;
+            }
+            solid.integrate(&integrate_input(t + 0.5 * dt, 0.5 * dt, dt));
+        } else {
+            solid.integrate(&integrate_input(t + 0.5 * dt, dt, dt));
+        }
+        t = (step + 1) as f64 * dt;
+        step += 1;
+        solid.bond_sums();
+        let want = relax.as_ref().is_some_and(|r| r.coefficient.is_none() || step % r.check_every as u64 == 0);
+        let red = solid.bond_force(&force_input(t, damping, want));
+        if let Some(r) = &relax {
+            if want {
+                if r.coefficient.is_none() && red.m_u2 > 0.0 {
+                    // Underwood's adaptive dynamic relaxation: c = 2 omega_min.
+                    let w2 = (-red.u_dot_f / red.m_u2).max(0.0);
+                    damping = (2.0 * w2.sqrt()).min(0.5 / dt);
+                }
+                if step % r.check_every as u64 == 0 {
+                    residual = if red.reference2 > 0.0 { (red.residual2 / red.reference2).sqrt() } else if red.residual2 == 0.0 { 0.0 } else { f64::INFINITY };
+                    if residual < 0.9 * best_residual {
+                        best_residual = residual;
+                        stale_checks = 0;
+                        mu2_ref = red.m_u2;
+                    } else {
+                        stale_checks += 1;
+                        if stale_checks >= STALE_CHECKS && (red.m_u2 - mu2_ref).abs() > 1e-6 * red.m_u2 {
+                            // Still creeping: start a new window.
+                            stale_checks = 0;
+                            mu2_ref = red.m_u2;
+                        }
+                    }
+                    if r.stop && converged.is_none() {
+                        if residual < r.tolerance {
+                            converged = Some((step, residual));
+                            log::info!("dynamic relaxation converged at step {step} (t = {t:.6e} s): residual {residual:.3e} < {:.1e}", r.tolerance);
+                        } else if stale_checks >= STALE_CHECKS && best_residual < 1e-2 {
+                            converged = Some((step, residual));
+                            log::info!(
+                                "dynamic relaxation reached the {} rounding floor at step {step} (t = {t:.6e} s): residual {residual:.3e} and the displacement norm have not changed for {} steps (tolerance {:.1e})",
+                                R::NAME,
+                                STALE_CHECKS as usize * r.check_every,
+                                r.tolerance
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        if step % health_every == 0 {
+            if let Some(i) = solid.first_non_finite() {
+                return Err(diagnose_non_finite(case, p, i, t, step, &writer));
+            }
+            let (vmax, i) = solid.max_speed();
+            if vmax > c_max {
+                return Err(format!(
+                    "health check failed at step {step}, t = {t:.6e} s: particle {i} (mk {}, at x = {:.4e}, z = {:.4e} m) moves at {vmax:.4e} m/s, faster than the P-wave speed {c_max:.4e} m/s; usually the time step is above the stable bound or a load is far beyond what the material can carry. Last good snapshot: {}",
+                    p.mk[i], p.pos[i][0], p.pos[i][1], last(&writer)
+                ));
+            }
+        }
+        if let Some(b) = &bar {
+            b.set_position(step);
+            if relax.is_some() {
+                b.set_message(format!("residual {residual:.2e}"));
+            }
+        }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    if let Some(pw) = probes.as_mut() {
+        pw.flush()?;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    if let (Some(r), None) = (&relax, converged) {
+        if r.stop {
+            log::warn!("dynamic relaxation did not converge by TimeMax = {:e} s: last residual {residual:.3e} (tolerance {:.1e})", case.exec.time_max, r.tolerance);
+        }
+    }
+    let summary = RunSummary { steps: step, time: t, dt, wall, particles: p.len(), particle_bonds, outputs: writer.outputs, converged, residual };
+    let text = format!(
+        "status completed\ncase {}\nbackend {}\nparticles {}\nparticle_bonds {}\nsteps {}\ntime {:e}\ndt {:e}\nwall_s {:.3}\nbond_updates_per_s {:.4e}\nrelaxation {}\nresidual {:e}\n",
+        case.name,
+        solid.describe(),
+        p.len(),
+        particle_bonds,
+        step,
+        t,
+        dt,
+        wall,
+        summary.bond_updates_per_s(),
+        match (&relax, converged) {
+            (None, _) => "none".to_string(),
+            (Some(_), Some((s, r))) => format!("converged at step {s} with residual {r:e}"),
+            (Some(_), None) => "not converged".to_string(),
+        },
+        residual
+    );
+    crate::io::write_atomic(&opts.out_dir.join("Run.summary"), text.as_bytes()).map_err(|e| format!("Run.summary: {e}"))?;
+    log::info!("done: {step} steps in {wall:.2} s ({:.3e} particle-bond updates/s)", summary.bond_updates_per_s());
+    Ok(summary)
+}
+
+fn last(w: &RunWriter) -> String {
+    w.last_snapshot.as_ref().map(|p| p.display().to_string()).unwrap_or_else(|| "none".into())
+}
+
+fn diagnose_non_finite(case: &Case, p: &SolidParticles, i: usize, t: f64, step: u64, w: &RunWriter) -> String {
+    format!(
+        "health check failed at step {step}, t = {t:.6e} s: particle {i} (mk {}, at x = {:.4e}, z = {:.4e} m) has a NaN or infinite displacement/velocity; usually the time step is above the stable bound (DtSafety, Dt) or a material constant is extreme (case {}). Last good snapshot: {}",
+        p.mk[i], p.pos[i][0], p.pos[i][1], case.name, last(w)
+    )
+}

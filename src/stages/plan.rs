@@ -1,0 +1,87 @@
+//! The stage list of a case: only what the scene needs is allocated and run.
+
+use crate::case::{BcKind, Case};
+use std::fmt;
+
+/// A stage of the solid step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// Same-layer elongation sums S_I^l.
+    BondSums,
+    /// Bond forces -> accelerations.
+    BondForce,
+    /// External loads (tractions, point forces) added in the force stage.
+    ExternalLoads,
+    /// Uniform body acceleration (gravity).
+    Gravity,
+    /// Mass-proportional damping of dynamic relaxation, with its convergence check.
+    Relaxation,
+    /// Velocity Verlet update of v and u.
+    Integrate,
+    /// Imposed velocities and fixed components.
+    Constraints,
+    /// Virial stress, sigma_1 and strain energy (at outputs and probe times).
+    Stress,
+    /// Probe sampling.
+    Probes,
+}
+
+impl Stage {
+    /// Name printed in the stage list and used by the GPU kernels' file names.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::BondSums => "bond_sums",
+            Stage::BondForce => "bond_force",
+            Stage::ExternalLoads => "external_loads",
+            Stage::Gravity => "gravity",
+            Stage::Relaxation => "relaxation",
+            Stage::Integrate => "integrate",
+            Stage::Constraints => "constraints",
+            Stage::Stress => "stress",
+            Stage::Probes => "probes",
+        }
+    }
+}
+
+/// The stages a case needs, in execution order.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StagePlan {
+    /// Stages in order.
+    pub stages: Vec<Stage>,
+}
+
+impl StagePlan {
+    /// Builds the plan from what the case contains.
+    pub fn for_case(case: &Case) -> Self {
+        let mut stages = vec![Stage::BondSums, Stage::BondForce];
+        if case.boundaries.iter().any(|b| matches!(b.kind, BcKind::Traction { .. } | BcKind::Force { .. })) {
+            stages.push(Stage::ExternalLoads);
+        }
+        if case.gravity != [0.0, 0.0] {
+            stages.push(Stage::Gravity);
+        }
+        if case.relaxation.is_some() {
+            stages.push(Stage::Relaxation);
+        }
+        stages.push(Stage::Integrate);
+        if case.boundaries.iter().any(|b| b.kind.constrained() != [false, false]) {
+            stages.push(Stage::Constraints);
+        }
+        stages.push(Stage::Stress);
+        if case.probes.is_some() {
+            stages.push(Stage::Probes);
+        }
+        Self { stages }
+    }
+    /// True when the plan holds `s`.
+    pub fn has(&self, s: Stage) -> bool {
+        self.stages.contains(&s)
+    }
+}
+
+impl fmt::Display for StagePlan {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let names: Vec<&str> = self.stages.iter().map(|s| s.name()).collect();
+        write!(f, "{}", names.join(" -> "))
+    }
+}

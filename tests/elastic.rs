@@ -1,0 +1,102 @@
+//! Elastic LPM solid against elasticity: uniaxial tension (stress, E and nu
+//! from the interior strain field) and the P-wave speed.
+
+mod common;
+use common::*;
+use lpmsph::model::material::{Material, PlaneModel};
+
+const SIGMA0: f64 = 1e5;
+const E: f64 = 1e9;
+
+/// Runs the uniaxial plate and returns (sxx/s0, szz/s0, E_meas/E, nu_meas/nu).
+fn uniaxial(model: &str, nu: f64, precision: &str) -> (f64, f64, f64, f64) {
+    let name = format!("uniaxial_{model}_{nu}_{precision}");
+    let d = pipeline(
+        "xml_cases/uniaxial_tension/Uniaxial_Def.xml",
+        &name,
+        &[("nu", &nu.to_string()), ("model", model), ("dp", "1.25e-3")],
+        &["--precision", precision],
+    );
+    let summary = std::fs::read_to_string(d.join("Run.summary")).unwrap();
+    assert!(summary.contains("relaxation converged"), "{summary}");
+    let (p, s) = last_state(&d);
+    // Interior: the central half in x and z.
+    let idx: Vec<usize> = (0..p.len())
+        .filter(|&i| (0.05..=0.15).contains(&p.pos[i][0]) && (0.025..=0.075).contains(&p.pos[i][1]))
+        .collect();
+    let pts: Vec<[f64; 2]> = idx.iter().map(|&i| p.pos[i]).collect();
+    let ux: Vec<f64> = idx.iter().map(|&i| s.fields.u[i][0]).collect();
+    let uz: Vec<f64> = idx.iter().map(|&i| s.fields.u[i][1]).collect();
+    let (_, exx, _) = fit_plane(&pts, &ux);
+    let (_, _, ezz) = fit_plane(&pts, &uz);
+    let n = idx.len() as f64;
+    let sxx = idx.iter().map(|&i| s.fields.stress[i][0]).sum::<f64>() / n;
+    let szz = idx.iter().map(|&i| s.fields.stress[i][1]).sum::<f64>() / n;
+    // Hooke's law in the plane with the measured interior stresses and strains:
+    // E' exx + nu' szz = sxx and E' ezz + nu' sxx = szz, solved for (E', nu').
+    // Plane stress: E = E', nu = nu'. Plane strain: nu = nu'/(1 + nu'), E = E'(1 - nu^2).
+    let det = exx * sxx - szz * ezz;
+    let ep = (sxx * sxx - szz * szz) / det;
+    let nup = (exx * szz - ezz * sxx) / det;
+    let (e_meas, nu_meas) = match model {
+        "plane_stress" => (ep, nup),
+        _ => {
+            let nu3 = nup / (1.0 + nup);
+            (ep * (1.0 - nu3 * nu3), nu3)
+        }
+    };
+    (sxx / SIGMA0, szz / SIGMA0, e_meas / E, nu_meas / nu)
+}
+
+fn check_uniaxial(model: &str, nu: f64) {
+    let (sxx, szz, e, n) = uniaxial(model, nu, "f32");
+    println!("{model} nu = {nu}: sxx/s0 = {sxx:.5}, szz/s0 = {szz:.2e}, E/E0 = {e:.5}, nu/nu0 = {n:.5}");
+    assert!((sxx - 1.0).abs() < 0.005, "interior sxx/sigma0 = {sxx}");
+    assert!(szz.abs() < 0.005, "interior szz/sigma0 = {szz}");
+    assert!((e - 1.0).abs() < 0.005, "E measured / input = {e}");
+    assert!((n - 1.0).abs() < 0.005, "nu measured / input = {n}");
+}
+
+#[test]
+fn uniaxial_plane_strain_nu_0_3() {
+    check_uniaxial("plane_strain", 0.3);
+}
+
+#[test]
+fn uniaxial_plane_strain_nu_0_2_negative_t() {
+    // nu < 1/4: T < 0 in plane strain.
+    let m = Material { name: "m".into(), young: E, poisson: 0.2, density: 1000.0, plane: PlaneModel::PlaneStrain, thickness: 1.0 };
+    assert!(m.lattice_constants(2.5e-3).t < 0.0);
+    check_uniaxial("plane_strain", 0.2);
+}
+
+#[test]
+fn uniaxial_plane_stress_nu_0_3() {
+    check_uniaxial("plane_stress", 0.3);
+}
+
+#[test]
+fn uniaxial_plane_stress_nu_0_2_negative_t() {
+    check_uniaxial("plane_stress", 0.2);
+}
+
+#[test]
+fn p_wave_travels_at_c_l() {
+    let d = pipeline("xml_cases/p_wave/PWave_Def.xml", "p_wave", &[], &[]);
+    let m = Material { name: "s".into(), young: 210e9, poisson: 0.3, density: 7800.0, plane: PlaneModel::PlaneStrain, thickness: 1.0 };
+    let c_l = m.c_longitudinal();
+    // After the front has passed, u(t) = v0 (t - x / c - tau / 2): the time
+    // intercepts of the late linear parts of two probes differ by dx / c.
+    let intercept = |name: &str| {
+        let rows = probe(&d, name);
+        let t_end = rows.last().unwrap()[0];
+        let late: Vec<&Vec<f64>> = rows.iter().filter(|r| r[0] > t_end - 7e-6).collect();
+        let (a, b) = fit_line(&late.iter().map(|r| r[0]).collect::<Vec<_>>(), &late.iter().map(|r| r[1]).collect::<Vec<_>>());
+        assert!((a / 0.1 - 1.0).abs() < 0.01, "{name}: particle velocity {a} m/s behind the front, piston 0.1 m/s");
+        -b / a
+    };
+    let (t1, t3) = (intercept("x100"), intercept("x300"));
+    let c = 0.2 / (t3 - t1);
+    println!("P-wave: measured {c:.2} m/s, c_L = {c_l:.2} m/s, error {:.3} %", 100.0 * (c / c_l - 1.0));
+    assert!((c / c_l - 1.0).abs() < 0.01, "P-wave speed {c} vs c_L {c_l}");
+}
