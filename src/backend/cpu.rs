@@ -30,6 +30,11 @@ pub struct CpuSolid<R: Real> {
     inv_2v: Vec<R>,
     /// Displacement.
     pub u: Vec<[R; 2]>,
+    /// Kahan compensation of the displacement update (the low-order part of
+    /// u that the last additions rounded away): without it, f32 stalls once the
+    /// per-step increment falls below eps |u| (slow modes in dynamic relaxation,
+    /// long runs).
+    u_comp: Vec<[R; 2]>,
     /// Velocity (at integer or half steps, see the time loop).
     pub v: Vec<[R; 2]>,
     /// Acceleration of the last force stage.
@@ -68,6 +73,7 @@ impl<R: Real> CpuSolid<R> {
             t: (0..n).map(|i| R::from_f64(c(i).t)).collect(),
             inv_2v: (0..n).map(|i| R::from_f64(0.5 / c(i).volume)).collect(),
             u: vec![[R::ZERO; 2]; n],
+            u_comp: vec![[R::ZERO; 2]; n],
             v: vec![[R::ZERO; 2]; n],
             acc: vec![[R::ZERO; 2]; n],
             ts: vec![[R::ZERO; 2]; n],
@@ -90,6 +96,7 @@ impl<R: Real> CpuSolid<R> {
     /// Sets displacement and velocity (restart, tests).
     pub fn set_state(&mut self, u: &[[f64; 2]], v: &[[f64; 2]]) {
         self.u = u.iter().map(|x| r2(*x)).collect();
+        self.u_comp = vec![[R::ZERO; 2]; u.len()];
         self.v = v.iter().map(|x| r2(*x)).collect();
     }
 
@@ -238,9 +245,9 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
         self.v
             .par_iter_mut()
             .with_min_len(MIN_LEN)
-            .zip(self.u.par_iter_mut())
+            .zip(self.u.par_iter_mut().zip(self.u_comp.par_iter_mut()))
             .enumerate()
-            .for_each(|(i, (v, u))| {
+            .for_each(|(i, (v, (u, comp)))| {
                 let a = acc[i];
                 let mut nv = [v[0] + kick * a[0], v[1] + kick * a[1]];
                 if !cg.is_empty() {
@@ -254,8 +261,13 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
                     }
                 }
                 *v = nv;
-                u[0] += drift * nv[0];
-                u[1] += drift * nv[1];
+                for d in 0..2 {
+                    // Kahan summation of u += drift v.
+                    let y = drift * nv[d] - comp[d];
+                    let t = u[d] + y;
+                    comp[d] = (t - u[d]) - y;
+                    u[d] = t;
+                }
             });
     }
 

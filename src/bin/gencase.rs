@@ -47,6 +47,12 @@ fn run(args: &Args) -> Result<(), String> {
     for stale in ["Run.summary", "Run.csv", "Part.pvd"] {
         let _ = std::fs::remove_file(args.outdir.join(stale));
     }
+    // An earlier resolved case would make a half-written directory look
+    // complete; it is written again last (unless it is the input itself).
+    let resolved = args.outdir.join("case.xml");
+    if std::fs::canonicalize(&resolved).ok() != std::fs::canonicalize(&args.case).ok() {
+        let _ = std::fs::remove_file(&resolved);
+    }
     for sub in ["data", "vtk"] {
         let _ = std::fs::remove_dir_all(args.outdir.join(sub));
     }

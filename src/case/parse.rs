@@ -156,7 +156,8 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     let mut vars: BTreeMap<String, String> = BTreeMap::new();
     let mut var_order = Vec::new();
     let casedef_el = cx.req_child(&root, "casedef")?;
-    if let Some(vs) = cx.one_child(casedef_el, "vars")? {
+    let vars_el = cx.one_child(casedef_el, "vars")?;
+    if let Some(vs) = vars_el {
         cx.check(vs, &[], &["var"])?;
         for v in &vs.children {
             cx.check(v, &["name", "value"], &[])?;
@@ -171,8 +172,8 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     for (k, v) in overrides {
         if !vars.contains_key(k) {
             let known: Vec<&str> = var_order.iter().map(|s| s.as_str()).collect();
-            return Err(CaseError::file(
-                file,
+            return Err(cx.err(
+                vars_el.unwrap_or(casedef_el),
                 format!("--var {k}={v}: the case defines no variable '{k}' (defined: {})", if known.is_empty() { "none".to_string() } else { known.join(", ") }),
             ));
         }
@@ -277,6 +278,12 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             }
             _ => unreachable!("checked above"),
         });
+    }
+    if !commands.iter().any(|c| matches!(c, Command::Draw { .. })) {
+        return Err(cx.err(
+            main,
+            "no shape is drawn: expected at least one <drawbox>, <drawpolygon> or <drawcircle>".into(),
+        ));
     }
 
     // Materials and solids.

@@ -1,7 +1,11 @@
 //! Initial cracks (paper Fig. 2).
 //!
 //! - RB (remove bonds): every bond whose segment crosses the crack segment is
-//!   cut, including the two diagonals that cross exactly at the tip. With
+//!   cut; the two diagonals that cross exactly at the tip are kept (the
+//!   segment is half-open at the tip), so the crack-front particles keep all
+//!   their bonds. Cutting them too moves the effective tip half a cell ahead:
+//!   case A gives K_I 8.7 % high at Dp = 0.05 mm that way, against +1.8 % with
+//!   the tip bonds kept. With
 //!   snapping, the crack line runs midway between two lattice columns (or rows)
 //!   and the tip sits at the centre of a lattice cell, so the crack-front
 //!   particles lie at r = Dp/sqrt(2), theta = 45 deg from the tip.
@@ -72,8 +76,8 @@ fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     (q[0] * q[0] + q[1] * q[1]).sqrt()
 }
 
-/// True when segment p1-p2 (a bond) crosses segment q1-q2 (a crack), the crack's
-/// end points included (within `tol` of the crack length).
+/// True when segment p1-p2 (a bond) crosses segment q1-q2 (a crack): the start
+/// of the crack included, its tip excluded (both within `tol` of the crack length).
 fn segments_cross(p1: [f64; 2], p2: [f64; 2], q1: [f64; 2], q2: [f64; 2], tol: f64) -> bool {
     let r = [p2[0] - p1[0], p2[1] - p1[1]];
     let s = [q2[0] - q1[0], q2[1] - q1[1]];

@@ -2,7 +2,7 @@
 //! at the origin of coordinates, inside the domain `[pointmin, pointmax]`.
 
 use super::crack::{self, apply_cracks};
-use crate::case::{Case, CaseError, Command};
+use crate::case::{Case, CaseError, Command, Shape};
 use crate::model::lattice::{NO_NEIGHBOUR, SLOTS, SLOT_OFFSETS};
 use crate::model::particles::SolidParticles;
 use std::collections::HashMap;
@@ -59,10 +59,26 @@ pub fn fill_lattice(case: &Case) -> Result<Vec<([i32; 2], u32)>, CaseError> {
         }
     }
     if sites.is_empty() {
-        return Err(CaseError::file(
-            &case.file,
-            format!("empty geometry: the commands place no particle inside pointmin..pointmax at dp = {dp} (check the shapes, the domain and setdrawmode)"),
-        ));
+        let msg = format!(
+            "empty geometry: the commands place no particle inside pointmin ({}, {}) .. pointmax ({}, {}) at dp = {dp} (check the shapes, the domain and setdrawmode)",
+            case.pointmin[0], case.pointmin[1], case.pointmax[0], case.pointmax[1]
+        );
+        // Point at the first shape drawn: the geometry starts there.
+        let first = case.commands.iter().find_map(|c| match c {
+            Command::Draw { shape, line } => Some((shape, *line)),
+            _ => None,
+        });
+        return Err(match first {
+            Some((shape, line)) => {
+                let element = match shape {
+                    Shape::Box { .. } => "drawbox",
+                    Shape::Polygon { .. } => "drawpolygon",
+                    Shape::Circle { .. } => "drawcircle",
+                };
+                CaseError::at(&case.file, line, element, msg)
+            }
+            None => CaseError::file(&case.file, msg),
+        });
     }
     Ok(sites)
 }

@@ -30,7 +30,12 @@ pub fn gencase(case: &str, out: &Path, vars: &[(&str, &str)]) -> Output {
 
 /// Runs the solver on a gencase directory.
 pub fn solver(dir: &Path, extra: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_lpmsph-solver")).arg(dir).arg("--quiet").args(extra).output().expect("solver runs")
+    Command::new(env!("CARGO_BIN_EXE_lpmsph-solver"))
+        .arg(dir)
+        .arg("--quiet")
+        .args(extra)
+        .output()
+        .expect("solver runs")
 }
 
 /// gencase then solver, asserting both succeed.
@@ -54,7 +59,10 @@ pub fn last_state(dir: &Path) -> (lpmsph::model::particles::SolidParticles, lpms
 /// Reads a probe CSV: rows of numbers after the two header lines.
 pub fn probe(dir: &Path, name: &str) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(dir.join(format!("Probe_{name}.csv"))).unwrap();
-    text.lines().skip(2).map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect()
+    text.lines()
+        .skip(2)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect()
 }
 
 /// Least-squares line y = a x + b.

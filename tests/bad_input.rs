@@ -1,0 +1,481 @@
+//! Bad input: every kind of broken case or case directory must give a non-zero
+//! exit, exactly one line on stderr (no panic) that names the file, the line
+//! and/or the element and says what was expected, and no output that looks
+//! complete (gencase: no `case.xml`; solver: no `Run.summary`).
+
+mod common;
+use common::*;
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+/// The good case every bad case is made from.
+const GOOD: &str = include_str!("../xml_cases/uniaxial_tension/Uniaxial_Def.xml");
+
+/// The good case with `from` replaced (once) by `to`; `from` must be there.
+fn edit(from: &str, to: &str) -> String {
+    assert!(GOOD.contains(from), "the good case has no '{from}'");
+    GOOD.replacen(from, to, 1)
+}
+
+/// 1-based line of the first occurrence of `needle` in `text`.
+fn line_of(text: &str, needle: &str) -> usize {
+    let i = text.find(needle).unwrap_or_else(|| panic!("'{needle}' not in the case text"));
+    text[..i].matches('\n').count() + 1
+}
+
+/// Checks the common contract of a failed run and returns its one stderr line.
+fn one_line_error(out: &Output, prog: &str) -> String {
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(
+        matches!(out.status.code(), Some(c) if c != 0),
+        "{prog}: expected a non-zero exit code, got {:?} (stderr: {err:?})",
+        out.status
+    );
+    assert!(!err.contains("panicked"), "{prog} panicked: {err:?}");
+    assert!(
+        err.ends_with('\n') && err.matches('\n').count() == 1,
+        "{prog}: expected exactly one line on stderr, got {err:?}"
+    );
+    let line = err.trim_end().to_string();
+    let prefix = format!("{prog}: error: ");
+    assert!(line.starts_with(&prefix), "{prog}: expected '{prefix}...', got {line:?}");
+    println!("{line}");
+    line
+}
+
+/// Asserts that `line` contains every one of `words`.
+fn assert_says(line: &str, words: &[&str]) {
+    for w in words {
+        assert!(line.contains(w), "expected {w:?} in the message {line:?}");
+    }
+}
+
+/// Writes `text` as `<scratch>/<file>` and runs gencase on it into `<scratch>/out`.
+/// Returns the input path, the output directory and the error line, after
+/// checking that the run failed cleanly and left no output behind.
+fn gencase_fails(test: &str, file: &str, text: &str, vars: &[(&str, &str)]) -> (PathBuf, PathBuf, String) {
+    let d = scratch(&format!("bad_input/{test}"));
+    let input = d.join(file);
+    std::fs::write(&input, text).unwrap();
+    let out = d.join("out");
+    let line = one_line_error(&gencase(input.to_str().unwrap(), &out, vars), "gencase");
+    assert!(
+        !out.join("case.xml").exists(),
+        "gencase left {} behind",
+        out.join("case.xml").display()
+    );
+    // Validation comes before any output is written.
+    assert!(!out.join("particles.lpm").exists(), "gencase wrote particles.lpm for a bad case");
+    (input, out, line)
+}
+
+/// `path:LINE:` as the error names a position in the case file.
+fn at(input: &Path, line: usize) -> String {
+    format!("{}:{line}:", input.display())
+}
+
+/// A good gencase directory to break; returns it and its particle file bytes.
+fn good_casedir(test: &str) -> (PathBuf, Vec<u8>) {
+    let d = scratch(&format!("bad_input/{test}"));
+    let input = d.join("good.xml");
+    std::fs::write(&input, GOOD).unwrap();
+    let dir = d.join("out");
+    let g = gencase(input.to_str().unwrap(), &dir, &[]);
+    assert!(
+        g.status.success(),
+        "gencase failed on the good case: {}",
+        String::from_utf8_lossy(&g.stderr)
+    );
+    let bytes = std::fs::read(dir.join("particles.lpm")).unwrap();
+    assert_eq!(&bytes[..8], b"LPMSPHPF");
+    (dir, bytes)
+}
+
+/// Runs the solver on `dir`, expects a clean failure and no `Run.summary`.
+fn solver_fails(dir: &Path) -> String {
+    let line = one_line_error(&solver(dir, &["--threads", "1"]), "lpmsph-solver");
+    assert!(
+        !dir.join("Run.summary").exists(),
+        "the solver left a Run.summary behind in {}",
+        dir.display()
+    );
+    line
+}
+
+#[test]
+fn malformed_xml() {
+    // Mismatched end tag: </drawbox> removed, so </mainlist> closes <drawbox>.
+    let text = edit("</drawbox>", "");
+    let (input, _, line) = gencase_fails("malformed_xml/mismatched", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[&at(&input, line_of(&text, "</mainlist>")), "malformed XML", "expected `</drawbox>`"],
+    );
+
+    // Unclosed tag: the file ends inside <drawbox>.
+    let cut = GOOD.find("<size").unwrap();
+    let text = GOOD[..cut].to_string();
+    let (input, _, line) = gencase_fails("malformed_xml/unclosed", "bad.xml", &text, &[]);
+    assert_says(&line, &[&at(&input, line_of(&text, "<drawbox>")), "<drawbox>", "never closed"]);
+
+    // Unterminated attribute value.
+    let text = edit("E=\"1e9\"", "E=\"1e9");
+    let (input, _, line) = gencase_fails("malformed_xml/quote", "bad.xml", &text, &[]);
+    assert_says(&line, &[&at(&input, line_of(&text, "<material ")), "malformed XML", "not closed"]);
+
+    // A stray end tag after the root.
+    let text = format!("{GOOD}</case>\n");
+    let (input, _, line) = gencase_fails("malformed_xml/stray_end", "bad.xml", &text, &[]);
+    assert_says(&line, &[&at(&input, GOOD.lines().count() + 1), "malformed XML", "</case>"]);
+
+    // Text where only elements are expected.
+    let text = edit("<solids>", "<solids>hello");
+    let (input, _, line) = gencase_fails("malformed_xml/text", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(&text, "<solids>")),
+            "<solids>",
+            "unexpected text 'hello'",
+            "attributes",
+        ],
+    );
+
+    // An empty file.
+    let (input, _, line) = gencase_fails("malformed_xml/empty", "bad.xml", "", &[]);
+    assert_says(&line, &[&at(&input, 1), "no root element", "expected <case>"]);
+}
+
+#[test]
+fn unknown_element() {
+    let text = edit("<drawbox>", "<drawbxo>").replacen("</drawbox>", "</drawbxo>", 1);
+    let (input, _, line) = gencase_fails("unknown_element/command", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(&text, "<drawbxo>")),
+            "<drawbxo>",
+            "unknown element inside <mainlist>",
+            "expected one of",
+            "<drawbox>",
+        ],
+    );
+
+    let text = edit("<material ", "<materail ");
+    let (input, _, line) = gencase_fails("unknown_element/material", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(&text, "<materail ")),
+            "<materail>",
+            "unknown element inside <materials>",
+            "<material>",
+        ],
+    );
+}
+
+#[test]
+fn unknown_attribute() {
+    let text = edit("E=\"1e9\"", "Young=\"1e9\"");
+    let (input, _, line) = gencase_fails("unknown_attribute", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(&text, "<material ")),
+            "<material>",
+            "unknown attribute 'Young'",
+            "expected one of",
+            " E,",
+        ],
+    );
+}
+
+#[test]
+fn missing_value() {
+    // A required attribute left out.
+    let text = edit("E=\"1e9\" ", "");
+    let (input, _, line) = gencase_fails("missing_value/absent", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[&at(&input, line_of(&text, "<material ")), "<material>", "missing attribute 'E'"],
+    );
+
+    // A required attribute given empty.
+    let text = edit("E=\"1e9\"", "E=\"\"");
+    let (input, _, line) = gencase_fails("missing_value/empty", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(&text, "<material ")),
+            "<material>",
+            "attribute 'E' is empty",
+            "a value is expected",
+        ],
+    );
+
+    // A traction with no component.
+    let text = edit("face=\"xmin\" x=\"-1e5\"", "face=\"xmin\"");
+    let (input, _, line) = gencase_fails("missing_value/traction", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(&text, "name=\"left\"")),
+            "<traction>",
+            "missing value",
+            "'x' and/or 'z'",
+        ],
+    );
+}
+
+#[test]
+fn zero_and_negative_dp() {
+    for (name, dp) in [("zero", "0"), ("negative", "-2.5e-3")] {
+        let text = edit("name=\"dp\" value=\"2.5e-3\"", &format!("name=\"dp\" value=\"{dp}\""));
+        let (input, _, line) = gencase_fails(&format!("dp/{name}"), "bad.xml", &text, &[]);
+        let shown = dp.parse::<f64>().unwrap();
+        assert_says(
+            &line,
+            &[
+                &at(&input, line_of(&text, "<definition")),
+                "<definition>",
+                &format!("dp = {shown}"),
+                "must be positive",
+            ],
+        );
+    }
+    // The same through --var.
+    let (input, _, line) = gencase_fails("dp/var", "bad.xml", GOOD, &[("dp", "0")]);
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(GOOD, "<definition")),
+            "<definition>",
+            "dp = 0",
+            "must be positive",
+        ],
+    );
+}
+
+#[test]
+fn nu_out_of_range() {
+    for (name, model, nu, hi) in [
+        ("strain_half", "plane_strain", "0.5", "0.5"),
+        ("stress_one", "plane_stress", "1", "1"),
+        ("minus_one", "plane_strain", "-1", "0.5"),
+    ] {
+        let (input, _, line) = gencase_fails(&format!("nu/{name}"), "bad.xml", GOOD, &[("nu", nu), ("model", model)]);
+        assert_says(
+            &line,
+            &[
+                &at(&input, line_of(GOOD, "<material ")),
+                "<material>",
+                &format!("nu = {nu} is out of range"),
+                &format!("-1 < nu < {hi}"),
+            ],
+        );
+    }
+}
+
+#[test]
+fn crack_outside_body() {
+    for method in ["RB", "RP"] {
+        let cracks = format!(
+            "</solids>\n        <cracks>\n            <crack name=\"edge\" method=\"{method}\">\n                <start x=\"-0.05\" z=\"0.05\" />\n                <tip x=\"0.5\" z=\"0.05\" />\n            </crack>\n        </cracks>"
+        );
+        let text = edit("</solids>", &cracks);
+        let (input, _, line) = gencase_fails(&format!("crack_outside_body/{method}"), "bad.xml", &text, &[]);
+        assert_says(
+            &line,
+            &[
+                &at(&input, line_of(&text, "<crack ")),
+                "<crack>",
+                "crack 'edge'",
+                "outside the body",
+                "tip must be inside",
+            ],
+        );
+    }
+}
+
+#[test]
+fn empty_geometry() {
+    // The box lies outside pointmin..pointmax.
+    let text = edit("<point x=\"0\" y=\"0\" z=\"0\" />", "<point x=\"1\" y=\"0\" z=\"1\" />");
+    let (input, _, line) = gencase_fails("empty_geometry/outside", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(&text, "<drawbox>")),
+            "<drawbox>",
+            "empty geometry",
+            "pointmin",
+            "pointmax",
+        ],
+    );
+
+    // No shape at all.
+    let (a, b) = (
+        GOOD.find("<drawbox>").unwrap(),
+        GOOD.find("</drawbox>").unwrap() + "</drawbox>".len(),
+    );
+    let text = format!("{}{}", &GOOD[..a], &GOOD[b..]);
+    let (input, _, line) = gencase_fails("empty_geometry/no_shape", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(&text, "<mainlist>")),
+            "<mainlist>",
+            "no shape is drawn",
+            "expected at least one",
+        ],
+    );
+
+    // An inverted domain.
+    let text = edit("<pointmax x=\"0.21\"", "<pointmax x=\"-0.02\"");
+    let (input, _, line) = gencase_fails("empty_geometry/domain", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[&at(&input, line_of(&text, "<pointmax")), "<pointmax>", "must exceed pointmin.x"],
+    );
+}
+
+#[test]
+fn unreadable_file() {
+    let d = scratch("bad_input/unreadable_file");
+    // Tests run as root, so permissions cannot make a file unreadable: use a
+    // path that does not exist, a directory, and a file that is not UTF-8.
+    let missing = d.join("no_such_case.xml");
+    let non_utf8 = d.join("latin1.xml");
+    std::fs::write(&non_utf8, [b"\xff\xfe".as_slice(), GOOD.as_bytes()].concat()).unwrap();
+    for (name, path, why) in [
+        ("missing", &missing, "No such file"),
+        ("directory", &d, "directory"),
+        ("non_utf8", &non_utf8, "UTF-8"),
+    ] {
+        let out = d.join(format!("out_{name}"));
+        let line = one_line_error(&gencase(path.to_str().unwrap(), &out, &[]), "gencase");
+        assert_says(&line, &[&format!("{}: ", path.display()), "cannot read case file", why]);
+        assert!(!out.join("case.xml").exists());
+    }
+
+    // The solver on a directory that does not exist, and on a file.
+    let line = solver_fails(&d.join("no_such_dir"));
+    assert_says(
+        &line,
+        &[
+            &d.join("no_such_dir").join("case.xml").display().to_string(),
+            "not found",
+            "directory written by gencase",
+        ],
+    );
+    let line = solver_fails(&non_utf8);
+    assert_says(&line, &[&non_utf8.join("case.xml").display().to_string(), "not found"]);
+
+    // The solver on a gencase directory whose particle file is missing or a directory.
+    let (dir, _) = good_casedir("unreadable_file/particles");
+    let part = dir.join("particles.lpm");
+    std::fs::remove_file(&part).unwrap();
+    let line = solver_fails(&dir);
+    assert_says(&line, &[&part.display().to_string(), "cannot read particle file", "No such file"]);
+    std::fs::create_dir(&part).unwrap();
+    let line = solver_fails(&dir);
+    assert_says(&line, &[&part.display().to_string(), "cannot read particle file", "directory"]);
+}
+
+#[test]
+fn truncated_particle_file() {
+    let (dir, bytes) = good_casedir("truncated_particle_file");
+    let part = dir.join("particles.lpm");
+    let n = bytes.len();
+    // Inside the magic, the header, the arrays and the end marker.
+    for len in [0, 5, 8, 10, 20, 30, 40, n / 2, n - 4, n - 1] {
+        std::fs::write(&part, &bytes[..len]).unwrap();
+        let line = solver_fails(&dir);
+        assert_says(
+            &line,
+            &[
+                &format!("{}: ", part.display()),
+                "truncated file",
+                "needs",
+                &format!("(file is {len} bytes)"),
+            ],
+        );
+    }
+    // Trailing garbage is corrupt too.
+    std::fs::write(&part, [bytes.as_slice(), b"junk"].concat()).unwrap();
+    let line = solver_fails(&dir);
+    assert_says(&line, &[&format!("{}: ", part.display()), "4 unexpected bytes after the end"]);
+}
+
+#[test]
+fn wrong_version_particle_file() {
+    let (dir, bytes) = good_casedir("wrong_version_particle_file");
+    let part = dir.join("particles.lpm");
+    for version in [0u32, 2, u32::MAX] {
+        let mut b = bytes.clone();
+        b[8..12].copy_from_slice(&version.to_le_bytes());
+        std::fs::write(&part, &b).unwrap();
+        let line = solver_fails(&dir);
+        assert_says(
+            &line,
+            &[
+                &format!("{}: ", part.display()),
+                &format!("particle file version {version}"),
+                "this build reads version 1",
+                "rerun gencase",
+            ],
+        );
+    }
+    // Not a particle file at all.
+    let mut b = bytes.clone();
+    b[..8].copy_from_slice(b"NOTLPMSP");
+    std::fs::write(&part, &b).unwrap();
+    let line = solver_fails(&dir);
+    assert_says(
+        &line,
+        &[
+            &format!("{}: ", part.display()),
+            "not an lpmsph particle file",
+            "expected a .lpm file",
+        ],
+    );
+}
+
+#[test]
+fn unknown_var() {
+    let (input, _, line) = gencase_fails("unknown_var", "bad.xml", GOOD, &[("foo", "1")]);
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(GOOD, "<vars>")),
+            "<vars>",
+            "--var foo=1",
+            "defines no variable 'foo'",
+            "defined: dp, nu, model",
+        ],
+    );
+}
+
+#[test]
+fn unwritable_output() {
+    // OUTDIR is a file.
+    let d = scratch("bad_input/unwritable_output");
+    let input = d.join("good.xml");
+    std::fs::write(&input, GOOD).unwrap();
+    let file = d.join("a_file");
+    std::fs::write(&file, "x").unwrap();
+    let line = one_line_error(&gencase(input.to_str().unwrap(), &file, &[]), "gencase");
+    assert_says(&line, &[&format!("{}: ", file.display()), "exists and is not a directory"]);
+
+    // An output cannot be written (a directory in its place) in a directory
+    // holding an earlier complete run: the old case.xml must not survive
+    // next to the new particle file.
+    let (dir, _) = good_casedir("unwritable_output/rerun");
+    let vtu = dir.join("initial.vtu");
+    std::fs::remove_file(&vtu).unwrap();
+    std::fs::create_dir(&vtu).unwrap();
+    let input = dir.parent().unwrap().join("good.xml");
+    let line = one_line_error(&gencase(input.to_str().unwrap(), &dir, &[]), "gencase");
+    assert_says(&line, &[&vtu.display().to_string(), "cannot write"]);
+    assert!(!dir.join("case.xml").exists(), "a stale case.xml survived a failed gencase");
+}
