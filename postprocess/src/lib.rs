@@ -37,10 +37,14 @@ pub fn read_snapshot(run: &Run, path: &Path) -> Result<snapshot::Snapshot, Strin
     Ok(s)
 }
 
-/// Parses "x,z" into a point.
+/// Parses "x,z" (metres) into a point; NaN and infinite coordinates are rejected.
 pub fn parse_point(s: &str) -> Result<[f64; 2], String> {
     let v: Vec<&str> = s.split(',').collect();
-    let num = |t: &str| t.trim().parse::<f64>().map_err(|_| format!("--point {s}: '{t}' is not a number (expected X,Z in metres)"));
+    let num = |t: &str| match t.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(_) => Err(format!("--point {s}: '{t}' is not a finite number (expected X,Z in metres)")),
+        Err(_) => Err(format!("--point {s}: '{t}' is not a number (expected X,Z in metres)")),
+    };
     match v.as_slice() {
         [x, z] => Ok([num(x)?, num(z)?]),
         _ => Err(format!("--point {s}: expected X,Z in metres")),
