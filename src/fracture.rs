@@ -48,7 +48,8 @@ pub fn tada_edge_crack_factor(a_over_w: f64) -> f64 {
 /// K_I of a single-edge-notch bend specimen with span 4W (paper Eq. 30).
 pub fn senb_sif(p: f64, b: f64, w: f64, a: f64) -> f64 {
     let r = a / w;
-    4.0 * p / b * (std::f64::consts::PI / w).sqrt()
+    4.0 * p / b
+        * (std::f64::consts::PI / w).sqrt()
         * (1.6 * r.powf(0.5) - 2.6 * r.powf(1.5) + 12.3 * r.powf(2.5) - 21.2 * r.powf(3.5) + 21.8 * r.powf(4.5))
 }
 

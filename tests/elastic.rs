@@ -65,7 +65,14 @@ fn uniaxial_plane_strain_nu_0_3() {
 #[test]
 fn uniaxial_plane_strain_nu_0_2_negative_t() {
     // nu < 1/4: T < 0 in plane strain.
-    let m = Material { name: "m".into(), young: E, poisson: 0.2, density: 1000.0, plane: PlaneModel::PlaneStrain, thickness: 1.0 };
+    let m = Material {
+        name: "m".into(),
+        young: E,
+        poisson: 0.2,
+        density: 1000.0,
+        plane: PlaneModel::PlaneStrain,
+        thickness: 1.0,
+    };
     assert!(m.lattice_constants(2.5e-3).t < 0.0);
     check_uniaxial("plane_strain", 0.2);
 }
@@ -83,7 +90,14 @@ fn uniaxial_plane_stress_nu_0_2_negative_t() {
 #[test]
 fn p_wave_travels_at_c_l() {
     let d = pipeline("xml_cases/p_wave/PWave_Def.xml", "p_wave", &[], &[]);
-    let m = Material { name: "s".into(), young: 210e9, poisson: 0.3, density: 7800.0, plane: PlaneModel::PlaneStrain, thickness: 1.0 };
+    let m = Material {
+        name: "s".into(),
+        young: 210e9,
+        poisson: 0.3,
+        density: 7800.0,
+        plane: PlaneModel::PlaneStrain,
+        thickness: 1.0,
+    };
     let c_l = m.c_longitudinal();
     // After the front has passed, u(t) = v0 (t - x / c - tau / 2): the time
     // intercepts of the late linear parts of two probes differ by dx / c.
@@ -91,12 +105,21 @@ fn p_wave_travels_at_c_l() {
         let rows = probe(&d, name);
         let t_end = rows.last().unwrap()[0];
         let late: Vec<&Vec<f64>> = rows.iter().filter(|r| r[0] > t_end - 7e-6).collect();
-        let (a, b) = fit_line(&late.iter().map(|r| r[0]).collect::<Vec<_>>(), &late.iter().map(|r| r[1]).collect::<Vec<_>>());
-        assert!((a / 0.1 - 1.0).abs() < 0.01, "{name}: particle velocity {a} m/s behind the front, piston 0.1 m/s");
+        let (a, b) = fit_line(
+            &late.iter().map(|r| r[0]).collect::<Vec<_>>(),
+            &late.iter().map(|r| r[1]).collect::<Vec<_>>(),
+        );
+        assert!(
+            (a / 0.1 - 1.0).abs() < 0.01,
+            "{name}: particle velocity {a} m/s behind the front, piston 0.1 m/s"
+        );
         -b / a
     };
     let (t1, t3) = (intercept("x100"), intercept("x300"));
     let c = 0.2 / (t3 - t1);
-    println!("P-wave: measured {c:.2} m/s, c_L = {c_l:.2} m/s, error {:.3} %", 100.0 * (c / c_l - 1.0));
+    println!(
+        "P-wave: measured {c:.2} m/s, c_L = {c_l:.2} m/s, error {:.3} %",
+        100.0 * (c / c_l - 1.0)
+    );
     assert!((c / c_l - 1.0).abs() < 0.01, "P-wave speed {c} vs c_L {c_l}");
 }

@@ -22,7 +22,15 @@ fn plan_and_bc(text: &str) -> (StagePlan, BoundarySetup) {
 #[test]
 fn static_loaded_case_builds_loads_relaxation_probes_but_no_constraints() {
     let (plan, bc) = plan_and_bc(UNIAXIAL);
-    for s in [Stage::BondSums, Stage::BondForce, Stage::ExternalLoads, Stage::Relaxation, Stage::Integrate, Stage::Stress, Stage::Probes] {
+    for s in [
+        Stage::BondSums,
+        Stage::BondForce,
+        Stage::ExternalLoads,
+        Stage::Relaxation,
+        Stage::Integrate,
+        Stage::Stress,
+        Stage::Probes,
+    ] {
         assert!(plan.has(s), "{s:?} missing from {plan}");
     }
     assert!(!plan.has(Stage::Constraints) && !plan.has(Stage::Gravity), "{plan}");
@@ -49,7 +57,11 @@ fn bare_case_runs_only_the_core_stages() {
     let e = text.find("</special>").unwrap() + "</special>".len();
     text.replace_range(s..e, "");
     let (plan, bc) = plan_and_bc(&text);
-    assert_eq!(plan.stages, vec![Stage::BondSums, Stage::BondForce, Stage::Integrate, Stage::Stress], "{plan}");
+    assert_eq!(
+        plan.stages,
+        vec![Stage::BondSums, Stage::BondForce, Stage::Integrate, Stage::Stress],
+        "{plan}"
+    );
     assert!(bc.load_group.is_empty() && bc.constraint_group.is_empty());
 }
 
@@ -57,9 +69,15 @@ fn bare_case_runs_only_the_core_stages() {
 fn solver_prints_the_stages_it_built() {
     let d = scratch("stages_log");
     assert!(gencase("xml_cases/p_wave/PWave_Def.xml", &d, &[]).status.success());
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lpmsph-solver")).arg(&d).output().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lpmsph-solver"))
+        .arg(&d)
+        .output()
+        .unwrap();
     assert!(out.status.success());
     let log = String::from_utf8_lossy(&out.stderr);
     let line = log.lines().find(|l| l.contains("stages:")).expect("a stages line");
-    assert!(line.ends_with("stages: bond_sums -> bond_force -> integrate -> constraints -> stress -> probes"), "{line}");
+    assert!(
+        line.ends_with("stages: bond_sums -> bond_force -> integrate -> constraints -> stress -> probes"),
+        "{line}"
+    );
 }

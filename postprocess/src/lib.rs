@@ -23,16 +23,28 @@ pub fn load_run(run_dir: &Path, case_dir: &Path) -> Result<Run, String> {
     let particles = lpmsph::io::particle_file::read(&case_dir.join("particles.lpm")).map_err(|e| e.to_string())?;
     let snapshots = snapshot::list(run_dir);
     if snapshots.is_empty() {
-        return Err(format!("{}: no snapshots (data/Part_*.bin): has lpmsph-solver run here?", run_dir.display()));
+        return Err(format!(
+            "{}: no snapshots (data/Part_*.bin): has lpmsph-solver run here?",
+            run_dir.display()
+        ));
     }
-    Ok(Run { case, particles, snapshots })
+    Ok(Run {
+        case,
+        particles,
+        snapshots,
+    })
 }
 
 /// Reads a snapshot and checks it matches the particle set.
 pub fn read_snapshot(run: &Run, path: &Path) -> Result<snapshot::Snapshot, String> {
     let s = snapshot::read(path).map_err(|e| e.to_string())?;
     if s.fields.u.len() != run.particles.len() {
-        return Err(format!("{}: {} particles, the case has {}: snapshot from another run", path.display(), s.fields.u.len(), run.particles.len()));
+        return Err(format!(
+            "{}: {} particles, the case has {}: snapshot from another run",
+            path.display(),
+            s.fields.u.len(),
+            run.particles.len()
+        ));
     }
     Ok(s)
 }

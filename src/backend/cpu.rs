@@ -41,6 +41,9 @@ pub struct CpuSolid<R: Real> {
     pub acc: Vec<[R; 2]>,
     /// T_I S_I^l per layer.
     ts: Vec<[R; 2]>,
+    /// One material everywhere: the bond stiffness is the particle's own (no
+    /// read of the neighbour's).
+    uniform_k: bool,
     load_group: Vec<u16>,
     constraint_group: Vec<u16>,
     threads: usize,
@@ -77,6 +80,7 @@ impl<R: Real> CpuSolid<R> {
             v: vec![[R::ZERO; 2]; n],
             acc: vec![[R::ZERO; 2]; n],
             ts: vec![[R::ZERO; 2]; n],
+            uniform_k: p.material.iter().all(|&m| m == p.material[0]),
             load_group: bc.load_group.clone(),
             constraint_group: bc.constraint_group.clone(),
             threads,
@@ -127,7 +131,12 @@ impl<R: Real> CpuSolid<R> {
             let l = SLOT_LAYER[slot];
             let b = kinematics(self.geo.x[slot], self.geo.len[slot], ui, self.u[j]);
             let on = if (m >> slot) & 1 == 1 { R::ONE } else { R::ZERO };
-            let fs = bond_force(on, bond_stiffness(ki[l], self.k[j][l]), b.dl, tsi[l], self.ts[j][l]) / b.len;
+            let k = if self.uniform_k {
+                ki[l]
+            } else {
+                bond_stiffness(ki[l], self.k[j][l])
+            };
+            let fs = bond_force(on, k, b.dl, tsi[l], self.ts[j][l]) / b.len;
             f[0] += fs * b.r[0];
             f[1] += fs * b.r[1];
         }
@@ -166,13 +175,21 @@ impl<R: Real> CpuSolid<R> {
     }
 
     fn pool(&self) -> rayon::ThreadPool {
-        rayon::ThreadPoolBuilder::new().num_threads(self.threads).build().expect("rayon pool")
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(self.threads)
+            .build()
+            .expect("rayon pool")
     }
 }
 
 impl<R: Real> SolidBackend for CpuSolid<R> {
     fn describe(&self) -> String {
-        format!("cpu {}, {} thread{}", R::NAME, self.threads, if self.threads == 1 { "" } else { "s" })
+        format!(
+            "cpu {}, {} thread{}",
+            R::NAME,
+            self.threads,
+            if self.threads == 1 { "" } else { "s" }
+        )
     }
 
     fn bond_sums(&mut self) {
@@ -198,17 +215,22 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
             .enumerate()
             .map(|(i, a)| {
                 let f = this.force_of(i);
-                let fext = if this.load_group.is_empty() { [R::ZERO; 2] } else { loads[this.load_group[i] as usize] };
+                let fext = if this.load_group.is_empty() {
+                    [R::ZERO; 2]
+                } else {
+                    loads[this.load_group[i] as usize]
+                };
                 let im = this.inv_mass[i];
                 let vi = this.v[i];
-                *a = [
-                    (f[0] + fext[0]) * im + g[0] - c * vi[0],
-                    (f[1] + fext[1]) * im + g[1] - c * vi[1],
-                ];
+                *a = [(f[0] + fext[0]) * im + g[0] - c * vi[0], (f[1] + fext[1]) * im + g[1] - c * vi[1]];
                 if !input.reductions {
                     return ForceReductions::default();
                 }
-                let mask = if this.constraint_group.is_empty() { 0 } else { input.masks[this.constraint_group[i] as usize] };
+                let mask = if this.constraint_group.is_empty() {
+                    0
+                } else {
+                    input.masks[this.constraint_group[i] as usize]
+                };
                 let ui = this.u[i];
                 let m = this.mass[i].to_f64();
                 let mut r = ForceReductions::default();
@@ -283,7 +305,10 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
                 (s, e, ke)
             })
             .collect();
-        let energies = Energies { kinetic: res.iter().map(|r| r.2).sum(), strain: res.iter().map(|r| r.1).sum() };
+        let energies = Energies {
+            kinetic: res.iter().map(|r| r.2).sum(),
+            strain: res.iter().map(|r| r.1).sum(),
+        };
         let f = SolidFields {
             u: self.u.iter().map(|x| [x[0].to_f64(), x[1].to_f64()]).collect(),
             v: self.v.iter().map(|x| [x[0].to_f64(), x[1].to_f64()]).collect(),

@@ -44,7 +44,7 @@ fn run(args: &Args) -> Result<(), String> {
     summary::check_out_dir(&args.outdir)?;
     std::fs::create_dir_all(&args.outdir).map_err(|e| format!("{}: cannot create: {e}", args.outdir.display()))?;
     // Stale outputs of an earlier run would look like results of this one.
-    for stale in ["Run.summary", "Run.csv", "Part.pvd"] {
+    for stale in ["Run.summary", "Run.csv", "Part.pvd", "SIF.csv", "Probes.csv"] {
         let _ = std::fs::remove_file(args.outdir.join(stale));
     }
     // An earlier resolved case would make a half-written directory look
@@ -56,22 +56,45 @@ fn run(args: &Args) -> Result<(), String> {
     for sub in ["data", "vtk"] {
         let _ = std::fs::remove_dir_all(args.outdir.join(sub));
     }
+    for old in std::fs::read_dir(&args.outdir).into_iter().flatten().flatten() {
+        let n = old.file_name().to_string_lossy().into_owned();
+        if n.starts_with("Probe_") && n.ends_with(".csv") {
+            let _ = std::fs::remove_file(old.path());
+        }
+    }
     let w = |r: Result<(), String>| r;
-    w(lpmsph::io::particle_file::write(&args.outdir.join("particles.lpm"), &particles).map_err(|e| format!("{}: {e}", args.outdir.display())))?;
+    w(lpmsph::io::particle_file::write(&args.outdir.join("particles.lpm"), &particles)
+        .map_err(|e| format!("{}: {e}", args.outdir.display())))?;
     w(summary::write_initial_vtu(&args.outdir.join("initial.vtu"), &particles))?;
-    w(summary::write_removed_bonds_vtu(&args.outdir.join("removed_bonds.vtu"), &particles, &removed))?;
-    let xml = summary::resolved_case_xml(&tree, &dir, particles.len(), particles.intact_bond_count(), dt_crit);
+    w(summary::write_removed_bonds_vtu(
+        &args.outdir.join("removed_bonds.vtu"),
+        &particles,
+        &removed,
+    ))?;
+    let xml = summary::resolved_case_xml(&tree, &case.name, &dir, particles.len(), particles.intact_bond_count(), dt_crit);
     // The resolved case is written last: a directory without it is incomplete.
     lpmsph::io::write_atomic(&args.outdir.join("case.xml"), xml.as_bytes()).map_err(|e| format!("{}: {e}", args.outdir.display()))?;
     if !args.quiet {
         println!("gencase: case '{}' -> {}", case.name, args.outdir.display());
-        println!("  dp = {:e} m, {} particles, {} bonds ({} removed by cracks)", case.dp, particles.len(), particles.intact_bond_count(), removed.len());
+        println!(
+            "  dp = {:e} m, {} particles, {} bonds ({} removed by cracks)",
+            case.dp,
+            particles.len(),
+            particles.intact_bond_count(),
+            removed.len()
+        );
         for (m, mat) in case.materials.iter().enumerate() {
             let c = mat.lattice_constants(case.dp);
             let count = particles.material.iter().filter(|&&x| x as usize == m).count();
             println!(
                 "  material '{}': {count} particles, {}, k1 = {:.4e}, k2 = {:.4e}, T = {:.4e} N/m, c_L = {:.1} m/s, dt_crit = {:.4e} s",
-                mat.name, mat.plane.name(), c.k1, c.k2, c.t, mat.c_longitudinal(), c.dt_crit
+                mat.name,
+                mat.plane.name(),
+                c.k1,
+                c.k2,
+                c.t,
+                mat.c_longitudinal(),
+                c.dt_crit
             );
         }
         for (b, m) in case.boundaries.iter().zip(&bc.members) {
@@ -80,10 +103,21 @@ fn run(args: &Args) -> Result<(), String> {
         for f in &fronts {
             println!(
                 "  crack '{}' ({}): start ({:e}, {:e}), tip ({:e}, {:e}) m on the lattice, {} crack-front particle(s)",
-                f.crack.name, f.crack.method.name(), f.crack.start[0], f.crack.start[1], f.crack.tip[0], f.crack.tip[1], f.particles.len()
+                f.crack.name,
+                f.crack.method.name(),
+                f.crack.start[0],
+                f.crack.start[1],
+                f.crack.tip[0],
+                f.crack.tip[1],
+                f.particles.len()
             );
         }
-        println!("  dt = {dt:.4e} s ({:.3} x stable), {} steps to TimeMax = {:e} s", dt / dt_crit, (case.exec.time_max / dt).ceil(), case.exec.time_max);
+        println!(
+            "  dt = {dt:.4e} s ({:.3} x stable), {} steps to TimeMax = {:e} s",
+            dt / dt_crit,
+            (case.exec.time_max / dt).ceil(),
+            case.exec.time_max
+        );
     }
     Ok(())
 }

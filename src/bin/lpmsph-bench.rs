@@ -58,7 +58,10 @@ fn cpu_time() -> f64 {
     let after = s.rsplit(')').next().unwrap_or("");
     let f: Vec<&str> = after.split_whitespace().collect();
     let tick = 100.0; // USER_HZ on Linux
-    match (f.get(11).and_then(|x| x.parse::<f64>().ok()), f.get(12).and_then(|x| x.parse::<f64>().ok())) {
+    match (
+        f.get(11).and_then(|x| x.parse::<f64>().ok()),
+        f.get(12).and_then(|x| x.parse::<f64>().ok()),
+    ) {
         (Some(u), Some(s)) => (u + s) / tick,
         _ => f64::NAN,
     }
@@ -73,8 +76,19 @@ fn measure<R: Real>(text: &str, threads: usize, seconds: f64) -> (usize, usize, 
         let mut s = CpuSolid::<R>::new(&case, &p, &bc, threads);
         let dt = 0.8 * case.materials[0].lattice_constants(case.dp).dt_crit;
         let tb = bc.tables(&case, 0.0);
-        let fi = ForceInput { loads: tb.loads.clone(), masks: tb.masks.clone(), gravity: [0.0; 2], damping: 0.0, reductions: false };
-        let ii = IntegrateInput { kick: dt, drift: dt, masks: tb.masks, velocity: tb.velocity };
+        let fi = ForceInput {
+            loads: tb.loads.clone(),
+            masks: tb.masks.clone(),
+            gravity: [0.0; 2],
+            damping: 0.0,
+            reductions: false,
+        };
+        let ii = IntegrateInput {
+            kick: dt,
+            drift: dt,
+            masks: tb.masks,
+            velocity: tb.velocity,
+        };
         let step = |s: &mut CpuSolid<R>| {
             s.integrate(&ii);
             s.bond_sums();

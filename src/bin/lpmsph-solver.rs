@@ -30,7 +30,9 @@ struct Args {
 fn main() -> ExitCode {
     let args = Args::parse();
     let level = if args.quiet { "warn" } else { "info" };
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(level)).format_target(false).init();
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(level))
+        .format_target(false)
+        .init();
     let opts = RunOptions {
         out_dir: args.out.clone().unwrap_or_else(|| args.casedir.clone()),
         case_dir: args.casedir,

@@ -18,11 +18,21 @@ pub struct CaseError {
 impl CaseError {
     /// An error at a line of a file, inside `element`.
     pub fn at(file: &str, line: usize, element: &str, message: String) -> Self {
-        Self { file: file.to_string(), line, element: element.to_string(), message }
+        Self {
+            file: file.to_string(),
+            line,
+            element: element.to_string(),
+            message,
+        }
     }
     /// An error about a whole file (unreadable, wrong format).
     pub fn file(file: &str, message: String) -> Self {
-        Self { file: file.to_string(), line: 0, element: String::new(), message }
+        Self {
+            file: file.to_string(),
+            line: 0,
+            element: String::new(),
+            message,
+        }
     }
 }
 

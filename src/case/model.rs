@@ -78,9 +78,7 @@ impl Shape {
     pub fn bounds(&self) -> ([f64; 2], [f64; 2]) {
         match self {
             Shape::Box { min, max } => (*min, *max),
-            Shape::Circle { center, radius } => {
-                ([center[0] - radius, center[1] - radius], [center[0] + radius, center[1] + radius])
-            }
+            Shape::Circle { center, radius } => ([center[0] - radius, center[1] - radius], [center[0] + radius, center[1] + radius]),
             Shape::Polygon { points } => {
                 let mut lo = [f64::INFINITY; 2];
                 let mut hi = [f64::NEG_INFINITY; 2];

@@ -37,9 +37,17 @@ impl Ctx<'_> {
                 let what = if children.is_empty() {
                     format!("<{}> takes no child elements", el.name)
                 } else {
-                    format!("expected one of: {}", children.iter().map(|c| format!("<{c}>")).collect::<Vec<_>>().join(", "))
+                    format!(
+                        "expected one of: {}",
+                        children.iter().map(|c| format!("<{c}>")).collect::<Vec<_>>().join(", ")
+                    )
                 };
-                return Err(CaseError::at(self.file, c.line, &c.name, format!("unknown element inside <{}> ({what})", el.name)));
+                return Err(CaseError::at(
+                    self.file,
+                    c.line,
+                    &c.name,
+                    format!("unknown element inside <{}> ({what})", el.name),
+                ));
             }
         }
         Ok(())
@@ -112,13 +120,19 @@ impl Ctx<'_> {
         let mut it = el.children.iter().filter(|c| c.name == name);
         let first = it.next();
         if let Some(second) = it.next() {
-            return Err(CaseError::at(self.file, second.line, name, format!("<{name}> given twice inside <{}>", el.name)));
+            return Err(CaseError::at(
+                self.file,
+                second.line,
+                name,
+                format!("<{name}> given twice inside <{}>", el.name),
+            ));
         }
         Ok(first)
     }
 
     fn req_child<'e>(&self, el: &'e Element, name: &str) -> R<&'e Element> {
-        self.one_child(el, name)?.ok_or_else(|| self.err(el, format!("missing child element <{name}>")))
+        self.one_child(el, name)?
+            .ok_or_else(|| self.err(el, format!("missing child element <{name}>")))
     }
 
     /// A point given by x, (y), z attributes; y ignored in 2D but must be a number.
@@ -174,7 +188,10 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             let known: Vec<&str> = var_order.iter().map(|s| s.as_str()).collect();
             return Err(cx.err(
                 vars_el.unwrap_or(casedef_el),
-                format!("--var {k}={v}: the case defines no variable '{k}' (defined: {})", if known.is_empty() { "none".to_string() } else { known.join(", ") }),
+                format!(
+                    "--var {k}={v}: the case defines no variable '{k}' (defined: {})",
+                    if known.is_empty() { "none".to_string() } else { known.join(", ") }
+                ),
             ));
         }
         vars.insert(k.clone(), v.clone());
@@ -184,7 +201,12 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     for c in root.children.iter_mut().filter(|c| c.name == "casedef") {
         for vs in c.children.iter_mut().filter(|c| c.name == "vars") {
             for v in vs.children.iter_mut() {
-                let name = v.attrs.iter().find(|(k, _)| k == "name").map(|(_, v)| v.clone()).unwrap_or_default();
+                let name = v
+                    .attrs
+                    .iter()
+                    .find(|(k, _)| k == "name")
+                    .map(|(_, v)| v.clone())
+                    .unwrap_or_default();
                 if let Some(val) = vars.get(&name) {
                     for (k, x) in v.attrs.iter_mut() {
                         if k == "value" {
@@ -196,7 +218,11 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         }
     }
     let casedef = cx.req_child(&root, "casedef")?;
-    cx.check(casedef, &[], &["vars", "constantsdef", "geometry", "materials", "solids", "cracks", "boundaries"])?;
+    cx.check(
+        casedef,
+        &[],
+        &["vars", "constantsdef", "geometry", "materials", "solids", "cracks", "boundaries"],
+    )?;
 
     let mut gravity = [0.0, 0.0];
     if let Some(c) = cx.one_child(casedef, "constantsdef")? {
@@ -223,13 +249,18 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     if ymin != ymax {
         return Err(cx.err(
             pmax_el,
-            format!("pointmin.y = {ymin} differs from pointmax.y = {ymax}: that is a 3D case, and this version builds 2D (x-z) lattices only"),
+            format!(
+                "pointmin.y = {ymin} differs from pointmax.y = {ymax}: that is a 3D case, and this version builds 2D (x-z) lattices only"
+            ),
         ));
     }
     for d in 0..2 {
         if pointmax[d] <= pointmin[d] {
             let axis = ["x", "z"][d];
-            return Err(cx.err(pmax_el, format!("pointmax.{axis} = {} must exceed pointmin.{axis} = {}", pointmax[d], pointmin[d])));
+            return Err(cx.err(
+                pmax_el,
+                format!("pointmax.{axis} = {} must exceed pointmin.{axis} = {}", pointmax[d], pointmin[d]),
+            ));
         }
     }
     let cmds = cx.req_child(geo, "commands")?;
@@ -242,6 +273,9 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             "setmksolid" => {
                 cx.check(c, &["mk"], &[])?;
                 let mk = cx.u32_attr(c, "mk")?.ok_or_else(|| cx.err(c, "missing attribute 'mk'".into()))?;
+                if mk >= 1 << 30 {
+                    return Err(cx.err(c, format!("mk = {mk}: group numbers must be below 2^30")));
+                }
                 Command::SetMkSolid { mk }
             }
             "setdrawmode" => {
@@ -260,7 +294,13 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                 if s[0] <= 0.0 || s[1] <= 0.0 {
                     return Err(cx.err(s_el, format!("box size ({}, {}) must be positive in x and z", s[0], s[1])));
                 }
-                Command::Draw { shape: Shape::Box { min: p, max: [p[0] + s[0], p[1] + s[1]] }, line: c.line }
+                Command::Draw {
+                    shape: Shape::Box {
+                        min: p,
+                        max: [p[0] + s[0], p[1] + s[1]],
+                    },
+                    line: c.line,
+                }
             }
             "drawpolygon" => {
                 cx.check(c, &[], &["point"])?;
@@ -268,13 +308,19 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                 if pts.len() < 3 {
                     return Err(cx.err(c, format!("a polygon needs at least 3 <point> vertices, found {}", pts.len())));
                 }
-                Command::Draw { shape: Shape::Polygon { points: pts }, line: c.line }
+                Command::Draw {
+                    shape: Shape::Polygon { points: pts },
+                    line: c.line,
+                }
             }
             "drawcircle" => {
                 cx.check(c, &["radius"], &["point"])?;
                 let center = cx.point(cx.req_child(c, "point")?, &[])?;
                 let radius = cx.positive(c, "radius")?;
-                Command::Draw { shape: Shape::Circle { center, radius }, line: c.line }
+                Command::Draw {
+                    shape: Shape::Circle { center, radius },
+                    line: c.line,
+                }
             }
             _ => unreachable!("checked above"),
         });
@@ -310,7 +356,14 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             None => 1.0,
             Some(_) => cx.positive(m, "thickness")?,
         };
-        materials.push(Material { name, young, poisson, density, plane, thickness });
+        materials.push(Material {
+            name,
+            young,
+            poisson,
+            density,
+            plane,
+            thickness,
+        });
     }
     if materials.is_empty() {
         return Err(cx.err(mats_el, "no <material> defined".into()));
@@ -323,7 +376,13 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         let mk = cx.u32_attr(s, "mk")?.ok_or_else(|| cx.err(s, "missing attribute 'mk'".into()))?;
         let mname = cx.req_str(s, "material")?;
         let material = materials.iter().position(|m| m.name == mname).ok_or_else(|| {
-            cx.err(s, format!("material '{mname}' is not defined in <materials> (defined: {})", materials.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(", ")))
+            cx.err(
+                s,
+                format!(
+                    "material '{mname}' is not defined in <materials> (defined: {})",
+                    materials.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(", ")
+                ),
+            )
         })?;
         if solids.iter().any(|x: &SolidDef| x.mk == mk) {
             return Err(cx.err(s, format!("mk {mk} given a material twice")));
@@ -333,8 +392,18 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     for c in &commands {
         if let Command::SetMkSolid { mk } = c {
             if !solids.iter().any(|s| s.mk == *mk) {
-                let line = main.children.iter().find(|e| e.name == "setmksolid" && cx.attr(e, "mk").map(|v| v.trim().parse::<u32>().ok()) == Some(Some(*mk))).map(|e| e.line).unwrap_or(main.line);
-                return Err(CaseError::at(file, line, "setmksolid", format!("mk {mk} has no <solid> entry giving its material")));
+                let line = main
+                    .children
+                    .iter()
+                    .find(|e| e.name == "setmksolid" && cx.attr(e, "mk").map(|v| v.trim().parse::<u32>().ok()) == Some(Some(*mk)))
+                    .map(|e| e.line)
+                    .unwrap_or(main.line);
+                return Err(CaseError::at(
+                    file,
+                    line,
+                    "setmksolid",
+                    format!("mk {mk} has no <solid> entry giving its material"),
+                ));
             }
         }
     }
@@ -345,7 +414,10 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         cx.check(cs, &[], &["crack"])?;
         for c in &cs.children {
             cx.check(c, &["name", "method", "snap"], &["start", "tip"])?;
-            let name = cx.attr(c, "name").map(str::to_string).unwrap_or_else(|| format!("crack{}", cracks.len() + 1));
+            let name = cx
+                .attr(c, "name")
+                .map(str::to_string)
+                .unwrap_or_else(|| format!("crack{}", cracks.len() + 1));
             let method = match cx.req_str(c, "method")? {
                 "RB" => CrackMethod::RemoveBonds,
                 "RP" => CrackMethod::RemoveParticles,
@@ -357,7 +429,14 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                 return Err(cx.err(c, "crack start and tip coincide: a crack needs a length".into()));
             }
             let snap = cx.bool_attr(c, "snap", true)?;
-            cracks.push(Crack { name, method, start, tip, snap, line: c.line });
+            cracks.push(Crack {
+                name,
+                method,
+                start,
+                tip,
+                snap,
+                line: c.line,
+            });
         }
     }
 
@@ -373,6 +452,7 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                     let mut a = sel_attrs.to_vec();
                     a.extend(["x", "y", "z"]);
                     cx.check(b, &a, &sel_children)?;
+                    cx.opt_f64(b, "y")?;
                     let v = [cx.opt_f64(b, "x")?.unwrap_or(0.0), cx.opt_f64(b, "z")?.unwrap_or(0.0)];
                     if cx.attr(b, "x").is_none() && cx.attr(b, "z").is_none() {
                         return Err(cx.err(b, "missing value: give attribute 'x' and/or 'z'".into()));
@@ -389,7 +469,10 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                     cx.check(b, &a, &sel_children)?;
                     let v = [cx.opt_f64(b, "x")?, cx.opt_f64(b, "z")?];
                     if v[0].is_none() && v[1].is_none() {
-                        return Err(cx.err(b, "missing value: give attribute 'x' and/or 'z' (a component left out is free)".into()));
+                        return Err(cx.err(
+                            b,
+                            "missing value: give attribute 'x' and/or 'z' (a component left out is free)".into(),
+                        ));
                     }
                     BcKind::Velocity { velocity: v }
                 }
@@ -409,13 +492,22 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                 }
                 _ => unreachable!("checked above"),
             };
-            let name = cx.attr(b, "name").map(str::to_string).unwrap_or_else(|| format!("{}{}", b.name, boundaries.len() + 1));
+            let name = cx
+                .attr(b, "name")
+                .map(str::to_string)
+                .unwrap_or_else(|| format!("{}{}", b.name, boundaries.len() + 1));
             let selection = parse_selection(&cx, b)?;
             let profile = match cx.one_child(b, "profile")? {
                 None => Profile::Constant,
                 Some(p) => parse_profile(&cx, p)?,
             };
-            boundaries.push(BoundaryCondition { name, kind, selection, profile, line: b.line });
+            boundaries.push(BoundaryCondition {
+                name,
+                kind,
+                selection,
+                profile,
+                line: b.line,
+            });
         }
     }
 
@@ -441,7 +533,12 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                 Some(0) => return Err(cx.err(r, "check_every must be at least 1".into())),
                 Some(n) => n as usize,
             };
-            relaxation = Some(Relaxation { coefficient, tolerance, check_every, stop: cx.bool_attr(r, "stop", true)? });
+            relaxation = Some(Relaxation {
+                coefficient,
+                tolerance,
+                check_every,
+                stop: cx.bool_attr(r, "stop", true)?,
+            });
         }
         if let Some(p) = cx.one_child(sp, "probes")? {
             cx.check(p, &["interval"], &["probe"])?;
@@ -452,9 +549,18 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             let mut points = Vec::new();
             for q in &p.children {
                 let pos = cx.point(q, &["name"])?;
-                let name = cx.attr(q, "name").map(str::to_string).unwrap_or_else(|| format!("p{}", points.len() + 1));
+                let name = cx
+                    .attr(q, "name")
+                    .map(str::to_string)
+                    .unwrap_or_else(|| format!("p{}", points.len() + 1));
                 if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
-                    return Err(cx.err(q, format!("probe name '{name}' must use letters, digits, '_' or '-' (it names a file)")));
+                    return Err(cx.err(
+                        q,
+                        format!("probe name '{name}' must use letters, digits, '_' or '-' (it names a file)"),
+                    ));
+                }
+                if points.iter().any(|x: &ProbePoint| x.name == name) {
+                    return Err(cx.err(q, format!("probe name '{name}' used twice (each probe writes Probe_<name>.csv)")));
                 }
                 points.push(ProbePoint { name, pos });
             }
@@ -499,9 +605,17 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     let dt_safety = get("DtSafety")?.unwrap_or(0.8);
     if dt_safety > 1.0 {
         let (el, _) = map["DtSafety"];
-        return Err(cx.err(el, format!("DtSafety = {dt_safety} must lie in (0, 1]: above 1 the explicit step is unstable (use key Dt to force a step)")));
+        return Err(cx.err(
+            el,
+            format!("DtSafety = {dt_safety} must lie in (0, 1]: above 1 the explicit step is unstable (use key Dt to force a step)"),
+        ));
     }
-    let exec = ExecParams { time_max, time_out, dt_safety, dt_fixed: get("Dt")? };
+    let exec = ExecParams {
+        time_max,
+        time_out,
+        dt_safety,
+        dt_fixed: get("Dt")?,
+    };
 
     let resolved = match cx.one_child(&root, "resolved")? {
         None => None,
@@ -515,12 +629,31 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         }
     };
 
-    let name = cx
-        .attr(&root, "name")
-        .map(str::to_string)
-        .unwrap_or_else(|| Path::new(file).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default());
+    let name = cx.attr(&root, "name").map(str::to_string).unwrap_or_else(|| {
+        Path::new(file)
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    });
     let vars = var_order.iter().map(|k| (k.clone(), vars[k].clone())).collect();
-    let case = Case { file: file.to_string(), name, vars, dp, pointmin, pointmax, gravity, commands, materials, solids, cracks, boundaries, relaxation, probes, exec, resolved };
+    let case = Case {
+        file: file.to_string(),
+        name,
+        vars,
+        dp,
+        pointmin,
+        pointmax,
+        gravity,
+        commands,
+        materials,
+        solids,
+        cracks,
+        boundaries,
+        relaxation,
+        probes,
+        exec,
+        resolved,
+    };
     Ok((case, root))
 }
 
@@ -550,12 +683,38 @@ fn parse_selection(cx: &Ctx, b: &Element) -> R<Selection> {
 }
 
 fn parse_profile(cx: &Ctx, p: &Element) -> R<Profile> {
-    cx.check(p, &["type", "start", "duration", "saturate", "file"], &["point"])?;
+    let ty = cx.req_str(p, "type")?;
+    let allowed: &[&str] = match ty {
+        "constant" => &["type"],
+        "step" => &["type", "start"],
+        "ramp" => &["type", "start", "duration", "saturate"],
+        "table" => &["type", "file"],
+        t => return Err(cx.err(p, format!("type = '{t}': expected constant, step, ramp or table"))),
+    };
+    for (k, _) in &p.attrs {
+        if !allowed.contains(&k.as_str()) && !DOC_ATTRS.contains(&k.as_str()) {
+            return Err(cx.err(
+                p,
+                format!(
+                    "attribute '{k}' does not apply to a {ty} profile (it takes: {})",
+                    allowed.join(", ")
+                ),
+            ));
+        }
+    }
+    cx.check(p, allowed, &["point"])?;
+    if ty == "table" && cx.attr(p, "file").is_some() && !p.children.is_empty() {
+        return Err(cx.err(p, "a table profile takes either file= or <point> children, not both".into()));
+    }
     let start = cx.opt_f64(p, "start")?.unwrap_or(0.0);
-    let prof = match cx.req_str(p, "type")? {
+    let prof = match ty {
         "constant" => Profile::Constant,
         "step" => Profile::Step { start },
-        "ramp" => Profile::Ramp { start, duration: cx.positive(p, "duration")?, saturate: cx.bool_attr(p, "saturate", true)? },
+        "ramp" => Profile::Ramp {
+            start,
+            duration: cx.positive(p, "duration")?,
+            saturate: cx.bool_attr(p, "saturate", true)?,
+        },
         "table" => {
             let mut points = Vec::new();
             if let Some(f) = cx.attr(p, "file") {
@@ -571,7 +730,14 @@ fn parse_profile(cx: &Ctx, p: &Element) -> R<Profile> {
                     let parse = |s: &str| s.parse::<f64>().ok().filter(|x| x.is_finite());
                     match (cols.first().and_then(|s| parse(s)), cols.get(1).and_then(|s| parse(s))) {
                         (Some(t), Some(v)) if cols.len() == 2 => points.push((t, v)),
-                        _ => return Err(CaseError::at(&shown, i + 1, "", format!("expected two numbers 'time,factor', found '{l}'"))),
+                        _ => {
+                            return Err(CaseError::at(
+                                &shown,
+                                i + 1,
+                                "",
+                                format!("expected two numbers 'time,factor', found '{l}'"),
+                            ))
+                        }
                     }
                 }
             } else {
@@ -591,7 +757,12 @@ fn parse_profile(cx: &Ctx, p: &Element) -> R<Profile> {
         t => return Err(cx.err(p, format!("type = '{t}': expected constant, step, ramp or table"))),
     };
     if !matches!(prof, Profile::Table { .. }) && !p.children.is_empty() {
-        return Err(CaseError::at(cx.file, p.children[0].line, &p.children[0].name, "only a table profile takes <point> children".into()));
+        return Err(CaseError::at(
+            cx.file,
+            p.children[0].line,
+            &p.children[0].name,
+            "only a table profile takes <point> children".into(),
+        ));
     }
     Ok(prof)
 }

@@ -22,8 +22,7 @@ pub struct Element {
 
 /// Parses a whole document and returns its root element.
 pub fn parse_document(text: &str, file: &str) -> Result<Element, CaseError> {
-    let line_starts: Vec<usize> =
-        std::iter::once(0).chain(text.match_indices('\n').map(|(i, _)| i + 1)).collect();
+    let line_starts: Vec<usize> = std::iter::once(0).chain(text.match_indices('\n').map(|(i, _)| i + 1)).collect();
     let line_of = |pos: usize| match line_starts.binary_search(&pos) {
         Ok(i) => i + 1,
         Err(i) => i,
@@ -48,9 +47,7 @@ pub fn parse_document(text: &str, file: &str) -> Result<Element, CaseError> {
                 let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
                 let mut attrs = Vec::new();
                 for a in e.attributes() {
-                    let a = a.map_err(|err| {
-                        CaseError::at(file, start_line, &name, format!("malformed attribute: {err}"))
-                    })?;
+                    let a = a.map_err(|err| CaseError::at(file, start_line, &name, format!("malformed attribute: {err}")))?;
                     let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
                     let val = a
                         .unescape_value()
@@ -61,7 +58,12 @@ pub fn parse_document(text: &str, file: &str) -> Result<Element, CaseError> {
                     }
                     attrs.push((key, val));
                 }
-                let el = Element { name, attrs, children: Vec::new(), line: start_line };
+                let el = Element {
+                    name,
+                    attrs,
+                    children: Vec::new(),
+                    line: start_line,
+                };
                 if is_empty {
                     push_child(&mut stack, &mut root, el, file)?;
                 } else {
@@ -92,7 +94,12 @@ pub fn parse_document(text: &str, file: &str) -> Result<Element, CaseError> {
         }
     }
     if let Some(open) = stack.last() {
-        return Err(CaseError::at(file, open.line, &open.name, "element is never closed (file ends first)".into()));
+        return Err(CaseError::at(
+            file,
+            open.line,
+            &open.name,
+            "element is never closed (file ends first)".into(),
+        ));
     }
     root.ok_or_else(|| CaseError::at(file, 1, "", "no root element: expected <case>".into()))
 }
@@ -101,7 +108,12 @@ fn push_child(stack: &mut [Element], root: &mut Option<Element>, el: Element, fi
     if let Some(parent) = stack.last_mut() {
         parent.children.push(el);
     } else if root.is_some() {
-        return Err(CaseError::at(file, el.line, &el.name, "a second root element: only one <case> per file".into()));
+        return Err(CaseError::at(
+            file,
+            el.line,
+            &el.name,
+            "a second root element: only one <case> per file".into(),
+        ));
     } else {
         *root = Some(el);
     }
@@ -119,9 +131,9 @@ pub fn substitute(el: &mut Element, vars: &BTreeMap<String, String>, file: &str)
         while let Some(i) = rest.find("${") {
             out.push_str(&rest[..i]);
             let after = &rest[i + 2..];
-            let j = after.find('}').ok_or_else(|| {
-                CaseError::at(file, el.line, &el.name, format!("attribute '{key}': '${{' without closing '}}'"))
-            })?;
+            let j = after
+                .find('}')
+                .ok_or_else(|| CaseError::at(file, el.line, &el.name, format!("attribute '{key}': '${{' without closing '}}'")))?;
             let name = &after[..j];
             let v = vars.get(name).ok_or_else(|| {
                 let known: Vec<&str> = vars.keys().map(|s| s.as_str()).collect();
@@ -153,7 +165,10 @@ pub fn to_xml(el: &Element) -> String {
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 fn write_el(el: &Element, depth: usize, out: &mut String) {

@@ -64,7 +64,13 @@ pub fn snapped_crack(c: &Crack, dp: f64) -> SnappedCrack {
     }
     let d = [tip[0] - start[0], tip[1] - start[1]];
     let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
-    SnappedCrack { name: c.name.clone(), method: c.method, start, tip, dir: [d[0] / len, d[1] / len] }
+    SnappedCrack {
+        name: c.name.clone(),
+        method: c.method,
+        start,
+        tip,
+        dir: [d[0] / len, d[1] / len],
+    }
 }
 
 /// Distance from `p` to the segment `a`-`b`.
@@ -106,7 +112,9 @@ fn outside_error(case: &Case, c: &Crack, sc: &SnappedCrack) -> CaseError {
 /// The tip must have a particle within 1.5 Dp.
 fn tip_inside(p: &SolidParticles, sc: &SnappedCrack) -> bool {
     let r = 1.5 * p.dp;
-    p.pos.iter().any(|q| (q[0] - sc.tip[0]).powi(2) + (q[1] - sc.tip[1]).powi(2) <= r * r)
+    p.pos
+        .iter()
+        .any(|q| (q[0] - sc.tip[0]).powi(2) + (q[1] - sc.tip[1]).powi(2) <= r * r)
 }
 
 /// Indices of the particles that RP cracks remove (before bonds are built).
@@ -143,8 +151,14 @@ pub fn apply_cracks(case: &Case, p: &mut SolidParticles) -> Result<usize, CaseEr
         let len = ((sc.tip[0] - sc.start[0]).powi(2) + (sc.tip[1] - sc.start[1]).powi(2)).sqrt();
         let tol = 1e-9 * case.dp / len;
         let (lo, hi) = (
-            [sc.start[0].min(sc.tip[0]) - 2.0 * case.dp, sc.start[1].min(sc.tip[1]) - 2.0 * case.dp],
-            [sc.start[0].max(sc.tip[0]) + 2.0 * case.dp, sc.start[1].max(sc.tip[1]) + 2.0 * case.dp],
+            [
+                sc.start[0].min(sc.tip[0]) - 2.0 * case.dp,
+                sc.start[1].min(sc.tip[1]) - 2.0 * case.dp,
+            ],
+            [
+                sc.start[0].max(sc.tip[0]) + 2.0 * case.dp,
+                sc.start[1].max(sc.tip[1]) + 2.0 * case.dp,
+            ],
         );
         let mut cut = 0;
         for i in 0..p.len() {

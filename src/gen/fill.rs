@@ -17,7 +17,13 @@ pub fn fill_lattice(case: &Case) -> Result<Vec<([i32; 2], u32)>, CaseError> {
     let n = [0, 1].map(|d| (hi[d] - lo[d] + 1).max(0));
     let total = n[0] as u128 * n[1] as u128;
     if total > 400_000_000 {
-        return Err(CaseError::file(&case.file, format!("domain of {} x {} lattice cells at dp = {dp} is too large (limit 4e8 cells)", n[0], n[1])));
+        return Err(CaseError::file(
+            &case.file,
+            format!(
+                "domain of {} x {} lattice cells at dp = {dp} is too large (limit 4e8 cells)",
+                n[0], n[1]
+            ),
+        ));
     }
     let (nx, nz) = (n[0] as usize, n[1] as usize);
     // 0 = empty, mk + 1 otherwise.
@@ -30,7 +36,12 @@ pub fn fill_lattice(case: &Case) -> Result<Vec<([i32; 2], u32)>, CaseError> {
             Command::SetDrawMode { void: v } => void = *v,
             Command::Draw { shape, line } => {
                 let Some(m) = mk.or(if void { Some(0) } else { None }) else {
-                    return Err(CaseError::at(&case.file, *line, "mainlist", "a shape is drawn before any <setmksolid>: which group should it fill?".into()));
+                    return Err(CaseError::at(
+                        &case.file,
+                        *line,
+                        "mainlist",
+                        "a shape is drawn before any <setmksolid>: which group should it fill?".into(),
+                    ));
                 };
                 let (bmin, bmax) = shape.bounds();
                 let i0 = ((bmin[0] / dp - 0.5).floor() as i64).max(lo[0]);
@@ -90,7 +101,10 @@ pub fn build_particles(case: &Case) -> Result<SolidParticles, CaseError> {
     let mut p = SolidParticles { dp, ..Default::default() };
     for (cell, mk) in &sites {
         let mat = case.solids.iter().find(|s| s.mk == *mk).map(|s| s.material).ok_or_else(|| {
-            CaseError::file(&case.file, format!("mk {mk} has particles but no <solid mk=\"{mk}\" material=\"...\"/>"))
+            CaseError::file(
+                &case.file,
+                format!("mk {mk} has particles but no <solid mk=\"{mk}\" material=\"...\"/>"),
+            )
         })?;
         p.pos.push([(cell[0] as f64 + 0.5) * dp, (cell[1] as f64 + 0.5) * dp]);
         p.cell.push(*cell);

@@ -9,8 +9,11 @@ use std::path::Path;
 
 /// Serialises the resolved case: the tree with variables applied, absolute
 /// profile file names, and a `<resolved>` element with the computed values.
-pub fn resolved_case_xml(tree: &Element, case_dir: &Path, particles: usize, bonds: usize, dt_crit: f64) -> String {
+pub fn resolved_case_xml(tree: &Element, case_name: &str, case_dir: &Path, particles: usize, bonds: usize, dt_crit: f64) -> String {
     let mut t = tree.clone();
+    if !t.attrs.iter().any(|(k, _)| k == "name") {
+        t.attrs.push(("name".into(), case_name.to_string()));
+    }
     absolutise_files(&mut t, case_dir);
     t.children.retain(|c| c.name != "resolved");
     t.children.push(Element {
@@ -20,7 +23,10 @@ pub fn resolved_case_xml(tree: &Element, case_dir: &Path, particles: usize, bond
             ("bonds".into(), bonds.to_string()),
             ("dt_crit".into(), format!("{dt_crit:e}")),
             ("generator".into(), format!("gencase {}", env!("CARGO_PKG_VERSION"))),
-            ("comment".into(), "computed by gencase; the solver checks the particle file against it".into()),
+            (
+                "comment".into(),
+                "computed by gencase; the solver checks the particle file against it".into(),
+            ),
         ],
         children: Vec::new(),
         line: 0,
@@ -74,7 +80,19 @@ pub fn removed_bonds(p: &SolidParticles) -> Vec<(usize, usize)> {
 /// shows the crack as the set of cut bonds).
 pub fn write_removed_bonds_vtu(path: &Path, p: &SolidParticles, bonds: &[(usize, usize)]) -> Result<(), String> {
     use vtkio::model::*;
-    let pts: Vec<f32> = bonds.iter().flat_map(|&(i, j)| [p.pos[i][0] as f32, 0.0, p.pos[i][1] as f32, p.pos[j][0] as f32, 0.0, p.pos[j][1] as f32]).collect();
+    let pts: Vec<f32> = bonds
+        .iter()
+        .flat_map(|&(i, j)| {
+            [
+                p.pos[i][0] as f32,
+                0.0,
+                p.pos[i][1] as f32,
+                p.pos[j][0] as f32,
+                0.0,
+                p.pos[j][1] as f32,
+            ]
+        })
+        .collect();
     let n = bonds.len() as u64;
     let vtk = Vtk {
         version: Version::new_xml(1, 0),
@@ -84,13 +102,18 @@ pub fn write_removed_bonds_vtu(path: &Path, p: &SolidParticles, bonds: &[(usize,
         data: DataSet::inline(UnstructuredGridPiece {
             points: pts.into(),
             cells: Cells {
-                cell_verts: VertexNumbers::XML { connectivity: (0..2 * n).collect(), offsets: (1..=n).map(|k| 2 * k).collect() },
+                cell_verts: VertexNumbers::XML {
+                    connectivity: (0..2 * n).collect(),
+                    offsets: (1..=n).map(|k| 2 * k).collect(),
+                },
                 types: vec![CellType::Line; bonds.len()],
             },
             data: Attributes::new(),
         }),
     };
-    let file = vtk.try_into_xml_format(vtkio::xml::Compressor::ZLib, 5).map_err(|e| format!("{}: {e}", path.display()))?;
+    let file = vtk
+        .try_into_xml_format(vtkio::xml::Compressor::ZLib, 5)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
     file.export(path).map_err(|e| format!("{}: cannot write: {e}", path.display()))
 }
 

@@ -51,7 +51,11 @@ pub struct Decoder<'a> {
 impl<'a> Decoder<'a> {
     /// Starts reading `data`, which came from `file`.
     pub fn new(data: &'a [u8], file: &str) -> Self {
-        Self { data, pos: 0, file: file.to_string() }
+        Self {
+            data,
+            pos: 0,
+            file: file.to_string(),
+        }
     }
     /// Error about this file.
     pub fn error(&self, msg: String) -> CaseError {
@@ -92,7 +96,9 @@ impl<'a> Decoder<'a> {
     /// Reads `n` Pod values.
     pub fn pod<T: bytemuck::Pod>(&mut self, n: usize, what: &str) -> Result<Vec<T>, CaseError> {
         let size = std::mem::size_of::<T>();
-        let bytes = n.checked_mul(size).ok_or_else(|| self.error(format!("{what}: count {n} is implausible")))?;
+        let bytes = n
+            .checked_mul(size)
+            .ok_or_else(|| self.error(format!("{what}: count {n} is implausible")))?;
         let b = self.take(bytes, what)?;
         Ok(bytemuck::pod_collect_to_vec(b))
     }

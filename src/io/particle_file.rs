@@ -41,12 +41,16 @@ pub fn decode(data: &[u8], file: &str) -> Result<SolidParticles, CaseError> {
     }
     let version = d.u32("version")?;
     if version != VERSION {
-        return Err(d.error(format!("particle file version {version}, this build reads version {VERSION}: rerun gencase")));
+        return Err(d.error(format!(
+            "particle file version {version}, this build reads version {VERSION}: rerun gencase"
+        )));
     }
     let dim = d.u32("dimension")?;
     let slots = d.u32("slots")?;
     if dim != 2 || slots as usize != SLOTS {
-        return Err(d.error(format!("dimension {dim} with {slots} bond slots: this build reads 2D files with {SLOTS} slots")));
+        return Err(d.error(format!(
+            "dimension {dim} with {slots} bond slots: this build reads 2D files with {SLOTS} slots"
+        )));
     }
     let n = d.u64("particle count")? as usize;
     let dp = d.f64("dp")?;

@@ -58,12 +58,23 @@ pub fn decode(data: &[u8], file: &str) -> Result<Snapshot, CaseError> {
     let step = d.u64("step")?;
     let precision = d.str("precision")?;
     let n = d.u64("particle count")? as usize;
-    let fields = SolidFields { u: d.pod(n, "displacements")?, v: d.pod(n, "velocities")?, stress: d.pod(n, "stresses")?, intact: d.pod(n, "intact masks")? };
+    let fields = SolidFields {
+        u: d.pod(n, "displacements")?,
+        v: d.pod(n, "velocities")?,
+        stress: d.pod(n, "stresses")?,
+        intact: d.pod(n, "intact masks")?,
+    };
     if d.take(4, "end marker")? != b"END." {
         return Err(d.error("missing end marker: the snapshot is corrupt".into()));
     }
     d.finish()?;
-    Ok(Snapshot { index, time, step, precision, fields })
+    Ok(Snapshot {
+        index,
+        time,
+        step,
+        precision,
+        fields,
+    })
 }
 
 /// Reads a snapshot file.
@@ -82,6 +93,12 @@ pub fn list(run_dir: &Path) -> Vec<std::path::PathBuf> {
         .map(|e| e.path())
         .filter(|p| p.extension().is_some_and(|e| e == "bin") && p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("Part_")))
         .collect();
-    v.sort();
+    // Numeric order (Part_10000 after Part_9999).
+    let num = |p: &std::path::PathBuf| {
+        p.file_stem()
+            .and_then(|s| s.to_string_lossy().trim_start_matches("Part_").parse::<u64>().ok())
+            .unwrap_or(u64::MAX)
+    };
+    v.sort_by_key(num);
     v
 }

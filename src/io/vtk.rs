@@ -37,8 +37,12 @@ pub fn write_vtu(path: &Path, points: &[[f64; 3]], fields: Vec<Field>) -> Result
         .map(|f| {
             Attribute::DataArray(match f {
                 Field::Scalar(name, v) => DataArray::scalars(name, 1).with_data(v.into_iter().map(|x| x as f32).collect::<Vec<f32>>()),
-                Field::Vector(name, v) => DataArray::vectors(name).with_data(v.into_iter().flat_map(|x| x.map(|y| y as f32)).collect::<Vec<f32>>()),
-                Field::Tensor(name, v) => DataArray::tensors(name).with_data(v.into_iter().flat_map(|x| x.map(|y| y as f32)).collect::<Vec<f32>>()),
+                Field::Vector(name, v) => {
+                    DataArray::vectors(name).with_data(v.into_iter().flat_map(|x| x.map(|y| y as f32)).collect::<Vec<f32>>())
+                }
+                Field::Tensor(name, v) => {
+                    DataArray::tensors(name).with_data(v.into_iter().flat_map(|x| x.map(|y| y as f32)).collect::<Vec<f32>>())
+                }
                 Field::Int(name, v) => DataArray::scalars(name, 1).with_data(v),
             })
         })
@@ -51,21 +55,32 @@ pub fn write_vtu(path: &Path, points: &[[f64; 3]], fields: Vec<Field>) -> Result
         data: DataSet::inline(UnstructuredGridPiece {
             points: pts.into(),
             cells: Cells {
-                cell_verts: VertexNumbers::XML { connectivity: (0..n as u64).collect(), offsets: (1..=n as u64).collect() },
+                cell_verts: VertexNumbers::XML {
+                    connectivity: (0..n as u64).collect(),
+                    offsets: (1..=n as u64).collect(),
+                },
                 types: vec![CellType::Vertex; n],
             },
-            data: Attributes { point: point_data, cell: Vec::new() },
+            data: Attributes {
+                point: point_data,
+                cell: Vec::new(),
+            },
         }),
     };
-    let file = vtk.try_into_xml_format(Compressor::ZLib, 5).map_err(|e| format!("{}: VTK encoding failed: {e}", path.display()))?;
+    let file = vtk
+        .try_into_xml_format(Compressor::ZLib, 5)
+        .map_err(|e| format!("{}: VTK encoding failed: {e}", path.display()))?;
     let tmp = path.with_extension("vtu.tmp");
-    file.export(&tmp).map_err(|e| format!("{}: cannot write VTK file: {e}", path.display()))?;
+    file.export(&tmp)
+        .map_err(|e| format!("{}: cannot write VTK file: {e}", path.display()))?;
     std::fs::rename(&tmp, path).map_err(|e| format!("{}: cannot write VTK file: {e}", path.display()))
 }
 
 /// Writes a ParaView collection of `(time, relative file name)` entries.
 pub fn write_pvd(path: &Path, entries: &[(f64, String)]) -> std::io::Result<()> {
-    let mut s = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n");
+    let mut s = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n",
+    );
     for (t, f) in entries {
         s.push_str(&format!("    <DataSet timestep=\"{t:.9e}\" group=\"\" part=\"0\" file=\"{f}\"/>\n"));
     }

@@ -10,16 +10,7 @@
 pub const SLOTS: usize = 8;
 
 /// Grid offsets `(di, dk)` from particle I to its neighbour J, per slot.
-pub const SLOT_OFFSETS: [(i32, i32); SLOTS] = [
-    (1, 0),
-    (-1, 0),
-    (0, 1),
-    (0, -1),
-    (1, 1),
-    (-1, -1),
-    (1, -1),
-    (-1, 1),
-];
+pub const SLOT_OFFSETS: [(i32, i32); SLOTS] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (-1, -1), (1, -1), (-1, 1)];
 
 /// Lattice layer of each slot: 0 = first neighbours (length dp), 1 = second
 /// neighbours (length sqrt(2) dp).

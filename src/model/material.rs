@@ -129,7 +129,14 @@ impl Material {
         let a = k1 + k2;
         let b = 12.0 * tt;
         let lambda_max = if b <= a { 4.0 * a } else { (a + b) * (a + b) / b };
-        LatticeConstants { k1, k2, t: tt, volume, mass, dt_crit: 2.0 * (mass / lambda_max).sqrt() }
+        LatticeConstants {
+            k1,
+            k2,
+            t: tt,
+            volume,
+            mass,
+            dt_crit: 2.0 * (mass / lambda_max).sqrt(),
+        }
     }
 }
 
@@ -138,7 +145,14 @@ mod tests {
     use super::*;
 
     fn steel(plane: PlaneModel, nu: f64) -> Material {
-        Material { name: "s".into(), young: 210e9, poisson: nu, density: 7800.0, plane, thickness: 1.0 }
+        Material {
+            name: "s".into(),
+            young: 210e9,
+            poisson: nu,
+            density: 7800.0,
+            plane,
+            thickness: 1.0,
+        }
     }
 
     #[test]
@@ -160,7 +174,14 @@ mod tests {
     #[test]
     fn wave_speeds_of_case_c() {
         // validation-cases.md case C: c1 = 5944.5, c2 = 3177, cR = 2947 m/s.
-        let m = Material { name: "c".into(), young: 210e9, poisson: 0.3, density: 8000.0, plane: PlaneModel::PlaneStrain, thickness: 1.0 };
+        let m = Material {
+            name: "c".into(),
+            young: 210e9,
+            poisson: 0.3,
+            density: 8000.0,
+            plane: PlaneModel::PlaneStrain,
+            thickness: 1.0,
+        };
         assert!((m.c_longitudinal() - 5944.5).abs() < 0.5);
         assert!((m.c_shear() - 3177.0).abs() < 1.0);
         assert!((m.c_rayleigh() - 2947.0).abs() < 1.5, "{}", m.c_rayleigh());

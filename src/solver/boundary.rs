@@ -53,7 +53,12 @@ impl BoundarySetup {
         for (b, bc) in case.boundaries.iter().enumerate() {
             let sel = select(p, &bc.selection);
             if sel.is_empty() {
-                return Err(CaseError::at(&case.file, bc.line, bc.kind.element(), format!("boundary condition '{}' selects no particle", bc.name)));
+                return Err(CaseError::at(
+                    &case.file,
+                    bc.line,
+                    bc.kind.element(),
+                    format!("boundary condition '{}' selects no particle", bc.name),
+                ));
             }
             for &i in &sel {
                 match &bc.kind {
@@ -61,7 +66,10 @@ impl BoundarySetup {
                         let t = case.materials[p.material[i] as usize].thickness;
                         loads_of[i].push(LoadShare { bc: b, scale: case.dp * t });
                     }
-                    BcKind::Force { .. } => loads_of[i].push(LoadShare { bc: b, scale: 1.0 / sel.len() as f64 }),
+                    BcKind::Force { .. } => loads_of[i].push(LoadShare {
+                        bc: b,
+                        scale: 1.0 / sel.len() as f64,
+                    }),
                     k => {
                         for (d, on) in k.constrained().iter().enumerate() {
                             if *on {
@@ -86,7 +94,10 @@ impl BoundarySetup {
             }
             members.push(sel);
         }
-        let mut setup = BoundarySetup { members, ..Default::default() };
+        let mut setup = BoundarySetup {
+            members,
+            ..Default::default()
+        };
         if loads_of.iter().any(|l| !l.is_empty()) {
             let mut ids: HashMap<Vec<(usize, u64)>, u16> = HashMap::new();
             setup.load_groups.push(Vec::new());
@@ -121,7 +132,10 @@ impl BoundarySetup {
             }
         }
         if setup.load_groups.len() > u16::MAX as usize || setup.constraint_groups.len() > u16::MAX as usize {
-            return Err(CaseError::file(&case.file, "too many distinct boundary-condition combinations (limit 65535)".into()));
+            return Err(CaseError::file(
+                &case.file,
+                "too many distinct boundary-condition combinations (limit 65535)".into(),
+            ));
         }
         Ok(setup)
     }

@@ -60,9 +60,18 @@ impl RunWriter {
             }
         }
         let mut run_csv = BufWriter::new(File::create(dir.join("Run.csv"))?);
-        writeln!(run_csv, "time [s],step,dt [s],kinetic_energy [J],strain_energy [J],residual [-],damping [1/s],wall_time [s]")?;
+        writeln!(
+            run_csv,
+            "time [s],step,dt [s],kinetic_energy [J],strain_energy [J],residual [-],damping [1/s],wall_time [s]"
+        )?;
         run_csv.flush()?;
-        Ok(Self { dir: dir.to_path_buf(), pvd: Vec::new(), run_csv, outputs: 0, last_snapshot: None })
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            pvd: Vec::new(),
+            run_csv,
+            outputs: 0,
+            last_snapshot: None,
+        })
     }
 
     /// Writes snapshot, VTK and a Run.csv row.
@@ -84,14 +93,24 @@ impl RunWriter {
         let name = format!("Part_{idx:04}");
         let vtu = format!("vtk/{name}.vtu");
         vtk::write_vtu(&self.dir.join(&vtu), &current_points(p, &fields.u), vtk_fields(p, &fields))?;
-        let snap = Snapshot { index: idx, time, step, precision: precision.to_string(), fields };
+        let snap = Snapshot {
+            index: idx,
+            time,
+            step,
+            precision: precision.to_string(),
+            fields,
+        };
         let path = self.dir.join("data").join(format!("{name}.bin"));
         crate::io::write_atomic(&path, &snapshot::encode(&snap)).map_err(|e| format!("{}: {e}", path.display()))?;
         self.pvd.push((time, vtu));
         vtk::write_pvd(&self.dir.join("Part.pvd"), &self.pvd).map_err(|e| format!("Part.pvd: {e}"))?;
-        writeln!(self.run_csv, "{time:.9e},{step},{dt:.6e},{:.9e},{:.9e},{residual:.6e},{damping:.6e},{wall:.3}", energies.kinetic, energies.strain)
-            .and_then(|_| self.run_csv.flush())
-            .map_err(|e| format!("Run.csv: {e}"))?;
+        writeln!(
+            self.run_csv,
+            "{time:.9e},{step},{dt:.6e},{:.9e},{:.9e},{residual:.6e},{damping:.6e},{wall:.3}",
+            energies.kinetic, energies.strain
+        )
+        .and_then(|_| self.run_csv.flush())
+        .map_err(|e| format!("Run.csv: {e}"))?;
         self.outputs += 1;
         self.last_snapshot = Some(path);
         Ok(())
@@ -124,8 +143,12 @@ impl ProbeWriter {
     pub fn write(&mut self, time: f64, samples: &[([f64; 2], [f64; 3])]) -> Result<(), String> {
         for (f, (u, s)) in self.files.iter_mut().zip(samples) {
             let s1 = principal_stresses(*s).0;
-            writeln!(f, "{time:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}", u[0], u[1], s[0], s[1], s[2], s1)
-                .map_err(|e| format!("probe CSV: {e}"))?;
+            writeln!(
+                f,
+                "{time:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
+                u[0], u[1], s[0], s[1], s[2], s1
+            )
+            .map_err(|e| format!("probe CSV: {e}"))?;
         }
         Ok(())
     }

@@ -60,39 +60,69 @@ impl RunSummary {
 
 /// Reads a gencase directory and runs it; writes every output under `out_dir`.
 pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
+    // A summary from an earlier run must not survive a failed one.
+    let _ = std::fs::remove_file(opts.out_dir.join("Run.summary"));
     let case_path = opts.case_dir.join("case.xml");
     let part_path = opts.case_dir.join("particles.lpm");
     if !case_path.exists() {
-        return Err(format!("{}: not found: is '{}' a directory written by gencase?", case_path.display(), opts.case_dir.display()));
+        return Err(format!(
+            "{}: not found: is '{}' a directory written by gencase?",
+            case_path.display(),
+            opts.case_dir.display()
+        ));
     }
     let case = crate::case::read_case(&case_path, &[]).map_err(|e| e.to_string())?;
     let particles = crate::io::particle_file::read(&part_path).map_err(|e| e.to_string())?;
     if let Some(r) = &case.resolved {
-        if r.particles != particles.len() {
+        if r.particles != particles.len() || r.bonds != particles.intact_bond_count() {
             return Err(format!(
-                "{}: holds {} particles but {} records {}: the two files come from different gencase runs",
+                "{}: holds {} particles and {} bonds but {} records {} and {}: the two files come from different gencase runs",
                 part_path.display(),
                 particles.len(),
+                particles.intact_bond_count(),
                 case_path.display(),
-                r.particles
+                r.particles,
+                r.bonds
             ));
         }
     }
     if let Some(m) = particles.material.iter().find(|&&m| m as usize >= case.materials.len()) {
-        return Err(format!("{}: material index {m} but the case defines {} materials", part_path.display(), case.materials.len()));
+        return Err(format!(
+            "{}: material index {m} but the case defines {} materials",
+            part_path.display(),
+            case.materials.len()
+        ));
     }
     std::fs::create_dir_all(&opts.out_dir).map_err(|e| format!("{}: cannot create output directory: {e}", opts.out_dir.display()))?;
-    let threads = if opts.threads == 0 { std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1) } else { opts.threads };
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| format!("cannot start {threads} threads: {e}"))?;
+    let threads = if opts.threads == 0 {
+        std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+    } else {
+        opts.threads
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
     pool.install(|| match opts.precision {
         Precision::F32 => run_with::<f32>(&case, &particles, opts, threads),
         Precision::F64 => run_with::<f64>(&case, &particles, opts, threads),
     })
 }
 
+/// Materials that some `<solid>` uses.
+pub fn used_materials(case: &Case) -> impl Iterator<Item = &crate::model::material::Material> {
+    case.materials
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| case.solids.iter().any(|s| s.material == *i))
+        .map(|(_, m)| m)
+}
+
 /// The time step the case will use and the stable bound.
 pub fn time_step(case: &Case) -> (f64, f64) {
-    let dt_crit = case.materials.iter().map(|m| m.lattice_constants(case.dp).dt_crit).fold(f64::INFINITY, f64::min);
+    let dt_crit = used_materials(case)
+        .map(|m| m.lattice_constants(case.dp).dt_crit)
+        .fold(f64::INFINITY, f64::min);
     (case.exec.dt_fixed.unwrap_or(case.exec.dt_safety * dt_crit), dt_crit)
 }
 
@@ -101,11 +131,22 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
     let bc = BoundarySetup::new(case, p).map_err(|e| e.to_string())?;
     let mut solid = CpuSolid::<R>::new(case, p, &bc, threads);
     let (dt, dt_crit) = time_step(case);
-    let c_max = case.materials.iter().map(|m| m.c_longitudinal()).fold(0.0, f64::max);
-    log::info!("case '{}': {} particles, {} bonds, dp = {:e} m", case.name, p.len(), p.intact_bond_count(), p.dp);
+    let c_max = used_materials(case).map(|m| m.c_longitudinal()).fold(0.0, f64::max);
+    log::info!(
+        "case '{}': {} particles, {} bonds, dp = {:e} m",
+        case.name,
+        p.len(),
+        p.intact_bond_count(),
+        p.dp
+    );
     log::info!("stages: {plan}");
     log::info!("backend: {}", solid.describe());
-    log::info!("dt = {dt:.4e} s ({:.3} x the stable {dt_crit:.4e} s), TimeMax = {:e} s, TimeOut = {:e} s", dt / dt_crit, case.exec.time_max, case.exec.time_out);
+    log::info!(
+        "dt = {dt:.4e} s ({:.3} x the stable {dt_crit:.4e} s), TimeMax = {:e} s, TimeOut = {:e} s",
+        dt / dt_crit,
+        case.exec.time_max,
+        case.exec.time_out
+    );
     if dt > dt_crit {
         log::warn!("the forced time step Dt = {dt:e} s exceeds the stable bound {dt_crit:e} s: expect the health checks to stop the run");
     }
@@ -117,11 +158,24 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
         .probes
         .iter()
         .flat_map(|pr| pr.points.iter())
-        .map(|q| select(p, &crate::case::Selection { near: Some(q.pos), ..Default::default() })[0])
+        .map(|q| {
+            select(
+                p,
+                &crate::case::Selection {
+                    near: Some(q.pos),
+                    ..Default::default()
+                },
+            )[0]
+        })
         .collect();
     let mut probes = match &case.probes {
         Some(pr) => {
-            let info: Vec<_> = pr.points.iter().zip(&probe_idx).map(|(q, &i)| (q.name.clone(), q.pos, i, p.pos[i])).collect();
+            let info: Vec<_> = pr
+                .points
+                .iter()
+                .zip(&probe_idx)
+                .map(|(q, &i)| (q.name.clone(), q.pos, i, p.pos[i]))
+                .collect();
             Some(ProbeWriter::new(&opts.out_dir, &info).map_err(|e| format!("{}: {e}", opts.out_dir.display()))?)
         }
         None => None,
@@ -159,11 +213,22 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
     let tables = |t: f64| bc.tables(case, t);
     let force_input = |t: f64, damping: f64, reductions: bool| {
         let tb = tables(t);
-        ForceInput { loads: tb.loads, masks: tb.masks, gravity: case.gravity, damping, reductions }
+        ForceInput {
+            loads: tb.loads,
+            masks: tb.masks,
+            gravity: case.gravity,
+            damping,
+            reductions,
+        }
     };
     let integrate_input = |t: f64, kick: f64, drift: f64| {
         let tb = tables(t);
-        IntegrateInput { kick, drift, masks: tb.masks, velocity: tb.velocity }
+        IntegrateInput {
+            kick,
+            drift,
+            masks: tb.masks,
+            velocity: tb.velocity,
+        }
     };
 
     solid.bond_sums();
@@ -186,13 +251,28 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
                 return Err(diagnose_non_finite(case, p, i, t, step, &writer));
             }
             let (fields, energies) = solid.fields();
-            writer.output(p, fields, energies, t, step, dt, residual, damping, start.elapsed().as_secs_f64(), R::NAME)?;
+            writer.output(
+                p,
+                fields,
+                energies,
+                t,
+                step,
+                dt,
+                residual,
+                damping,
+                start.elapsed().as_secs_f64(),
+                R::NAME,
+            )?;
             log::info!(
                 "output {:4}: t = {t:.6e} s, step {step}, kinetic {:.4e} J, strain {:.4e} J{}",
                 writer.outputs - 1,
                 energies.kinetic,
                 energies.strain,
-                if relax.is_some() { format!(", residual {residual:.3e}") } else { String::new() }
+                if relax.is_some() {
+                    format!(", residual {residual:.3e}")
+                } else {
+                    String::new()
+                }
             );
             while next_out <= t + eps {
                 next_out += case.exec.time_out;
@@ -207,7 +287,9 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
         t = (step + 1) as f64 * dt;
         step += 1;
         solid.bond_sums();
-        let want = relax.as_ref().is_some_and(|r| r.coefficient.is_none() || step % r.check_every as u64 == 0);
+        let want = relax
+            .as_ref()
+            .is_some_and(|r| r.coefficient.is_none() || step % r.check_every as u64 == 0);
         let red = solid.bond_force(&force_input(t, damping, want));
         if let Some(r) = &relax {
             if want {
@@ -217,7 +299,13 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
                     damping = (2.0 * w2.sqrt()).min(0.5 / dt);
                 }
                 if step % r.check_every as u64 == 0 {
-                    residual = if red.reference2 > 0.0 { (red.residual2 / red.reference2).sqrt() } else if red.residual2 == 0.0 { 0.0 } else { f64::INFINITY };
+                    residual = if red.reference2 > 0.0 {
+                        (red.residual2 / red.reference2).sqrt()
+                    } else if red.residual2 == 0.0 {
+                        0.0
+                    } else {
+                        f64::INFINITY
+                    };
                     if residual < 0.9 * best_residual {
                         best_residual = residual;
                         stale_checks = 0;
@@ -233,7 +321,10 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
                     if r.stop && converged.is_none() {
                         if residual < r.tolerance {
                             converged = Some((step, residual));
-                            log::info!("dynamic relaxation converged at step {step} (t = {t:.6e} s): residual {residual:.3e} < {:.1e}", r.tolerance);
+                            log::info!(
+                                "dynamic relaxation converged at step {step} (t = {t:.6e} s): residual {residual:.3e} < {:.1e}",
+                                r.tolerance
+                            );
                         } else if stale_checks >= STALE_CHECKS && best_residual < 1e-2 {
                             converged = Some((step, residual));
                             log::info!(
@@ -275,10 +366,24 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
     let wall = start.elapsed().as_secs_f64();
     if let (Some(r), None) = (&relax, converged) {
         if r.stop {
-            log::warn!("dynamic relaxation did not converge by TimeMax = {:e} s: last residual {residual:.3e} (tolerance {:.1e})", case.exec.time_max, r.tolerance);
+            log::warn!(
+                "dynamic relaxation did not converge by TimeMax = {:e} s: last residual {residual:.3e} (tolerance {:.1e})",
+                case.exec.time_max,
+                r.tolerance
+            );
         }
     }
-    let summary = RunSummary { steps: step, time: t, dt, wall, particles: p.len(), particle_bonds, outputs: writer.outputs, converged, residual };
+    let summary = RunSummary {
+        steps: step,
+        time: t,
+        dt,
+        wall,
+        particles: p.len(),
+        particle_bonds,
+        outputs: writer.outputs,
+        converged,
+        residual,
+    };
     let text = format!(
         "status completed\ncase {}\nbackend {}\nparticles {}\nparticle_bonds {}\nsteps {}\ntime {:e}\ndt {:e}\nwall_s {:.3}\nbond_updates_per_s {:.4e}\nrelaxation {}\nresidual {:e}\n",
         case.name,
@@ -298,12 +403,18 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
         residual
     );
     crate::io::write_atomic(&opts.out_dir.join("Run.summary"), text.as_bytes()).map_err(|e| format!("Run.summary: {e}"))?;
-    log::info!("done: {step} steps in {wall:.2} s ({:.3e} particle-bond updates/s)", summary.bond_updates_per_s());
+    log::info!(
+        "done: {step} steps in {wall:.2} s ({:.3e} particle-bond updates/s)",
+        summary.bond_updates_per_s()
+    );
     Ok(summary)
 }
 
 fn last(w: &RunWriter) -> String {
-    w.last_snapshot.as_ref().map(|p| p.display().to_string()).unwrap_or_else(|| "none".into())
+    w.last_snapshot
+        .as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|| "none".into())
 }
 
 fn diagnose_non_finite(case: &Case, p: &SolidParticles, i: usize, t: f64, step: u64, w: &RunWriter) -> String {

@@ -54,7 +54,11 @@ impl StagePlan {
     /// Builds the plan from what the case contains.
     pub fn for_case(case: &Case) -> Self {
         let mut stages = vec![Stage::BondSums, Stage::BondForce];
-        if case.boundaries.iter().any(|b| matches!(b.kind, BcKind::Traction { .. } | BcKind::Force { .. })) {
+        if case
+            .boundaries
+            .iter()
+            .any(|b| matches!(b.kind, BcKind::Traction { .. } | BcKind::Force { .. }))
+        {
             stages.push(Stage::ExternalLoads);
         }
         if case.gravity != [0.0, 0.0] {

@@ -16,7 +16,10 @@ use std::process::ExitCode;
 
 /// Time histories at the particles nearest to points, from the snapshots of a run.
 #[derive(Parser, Debug)]
-#[command(version, about)]
+#[command(
+    version,
+    about = "time histories at the particles nearest to points, from the snapshots of a run (lpmsph)"
+)]
 struct Args {
     /// Run directory (holds data/Part_*.bin).
     rundir: PathBuf,
@@ -52,7 +55,10 @@ fn run(a: &Args) -> Result<(), String> {
             mks.sort_unstable();
             mks.dedup();
             let list: Vec<String> = mks.iter().map(u32::to_string).collect();
-            return Err(format!("--mk {m} selects no particle: the case has groups mk = {}", list.join(", ")));
+            return Err(format!(
+                "--mk {m} selects no particle: the case has groups mk = {}",
+                list.join(", ")
+            ));
         }
     }
     let out = a.out.clone().unwrap_or_else(|| a.rundir.join("Probes.csv"));
@@ -71,9 +77,21 @@ fn run(a: &Args) -> Result<(), String> {
     // The sampled particle of each point.
     let mut picked = Vec::with_capacity(points.len());
     for (k, pt) in points.iter().enumerate() {
-        let near = select(p, &Selection { mk: a.mk, near: Some(*pt), ..Default::default() });
+        let near = select(
+            p,
+            &Selection {
+                mk: a.mk,
+                near: Some(*pt),
+                ..Default::default()
+            },
+        );
         let Some(&i) = near.first() else {
-            return Err(format!("--point {},{}: no particle to sample (the case has {} particles)", pt[0], pt[1], p.len()));
+            return Err(format!(
+                "--point {},{}: no particle to sample (the case has {} particles)",
+                pt[0],
+                pt[1],
+                p.len()
+            ));
         };
         let q = p.pos[i];
         let dist = ((q[0] - pt[0]).powi(2) + (q[1] - pt[1]).powi(2)).sqrt();
@@ -103,8 +121,14 @@ fn run(a: &Args) -> Result<(), String> {
         let s = read_snapshot(&run, path)?;
         let f = &s.fields;
         for (k, &i) in picked.iter().enumerate() {
-            let (q, u, v, st) = (p.pos[i], f.u[i], f.v[i], f.stress[i]);
-            let s1 = principal_stresses(st).0;
+            // `+ 0.0` turns -0 into 0: the CSV shows no "-0.000000000e0".
+            let (q, u, v, st) = (
+                p.pos[i],
+                f.u[i].map(|x| x + 0.0),
+                f.v[i].map(|x| x + 0.0),
+                f.stress[i].map(|x| x + 0.0),
+            );
+            let s1 = principal_stresses(st).0 + 0.0;
             let d = damage_of(p.initial[i], f.intact[i]);
             csv.push_str(&format!(
                 "{:.9e},{k},{i},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{s1:.9e},{d:.9e}\n",
@@ -112,8 +136,15 @@ fn run(a: &Args) -> Result<(), String> {
             ));
         }
     }
-    std::fs::File::create(&out).and_then(|mut f| f.write_all(csv.as_bytes())).map_err(|e| format!("{}: {e}", out.display()))?;
-    println!("wrote {} ({} points x {} snapshots)", out.display(), picked.len(), run.snapshots.len());
+    std::fs::File::create(&out)
+        .and_then(|mut f| f.write_all(csv.as_bytes()))
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    println!(
+        "wrote {} ({} points x {} snapshots)",
+        out.display(),
+        picked.len(),
+        run.snapshots.len()
+    );
     Ok(())
 }
 

@@ -31,11 +31,18 @@ fn run(a: &Args) -> Result<(), String> {
     let run = load_run(&a.rundir, a.case.as_ref().unwrap_or(&a.rundir))?;
     let fronts = crack_fronts(&run.case, &run.particles);
     if fronts.is_empty() {
-        return Err(format!("{}: the case has no <crack>: there is no stress intensity factor to compute", a.rundir.join("case.xml").display()));
+        return Err(format!(
+            "{}: the case has no <crack>: there is no stress intensity factor to compute",
+            a.rundir.join("case.xml").display()
+        ));
     }
     let out = a.out.clone().unwrap_or_else(|| a.rundir.join("SIF.csv"));
     let mut csv = String::from("time [s],crack,method,particle,x [m],z [m],sigma1 [Pa],K_I [Pa m^0.5]\n");
-    let snaps: Vec<_> = if a.last { run.snapshots.last().cloned().into_iter().collect() } else { run.snapshots.clone() };
+    let snaps: Vec<_> = if a.last {
+        run.snapshots.last().cloned().into_iter().collect()
+    } else {
+        run.snapshots.clone()
+    };
     let mut last = Vec::new();
     for path in &snaps {
         let s = read_snapshot(&run, path)?;
@@ -43,11 +50,20 @@ fn run(a: &Args) -> Result<(), String> {
         for f in &fronts {
             let (k, i, s1) = stress_intensity(f, &s.fields, run.particles.dp);
             let q = run.particles.pos[i];
-            csv.push_str(&format!("{:.9e},{},{},{i},{:.9e},{:.9e},{s1:.9e},{k:.9e}\n", s.time, f.crack.name, f.crack.method.name(), q[0], q[1]));
+            csv.push_str(&format!(
+                "{:.9e},{},{},{i},{:.9e},{:.9e},{s1:.9e},{k:.9e}\n",
+                s.time,
+                f.crack.name,
+                f.crack.method.name(),
+                q[0],
+                q[1]
+            ));
             last.push((f.crack.name.clone(), s.time, k));
         }
     }
-    std::fs::File::create(&out).and_then(|mut f| f.write_all(csv.as_bytes())).map_err(|e| format!("{}: {e}", out.display()))?;
+    std::fs::File::create(&out)
+        .and_then(|mut f| f.write_all(csv.as_bytes()))
+        .map_err(|e| format!("{}: {e}", out.display()))?;
     for (name, t, k) in last {
         println!("crack {name}: K_I = {k:.6e} Pa m^0.5 at t = {t:.6e} s");
     }

@@ -1,0 +1,563 @@
+//! Integration tests of the post-processing binaries (`lpmsph-probe`,
+//! `lpmsph-vtk`, `lpmsph-sif`) on real runs of the main package's `gencase`
+//! and `lpmsph-solver`: the plate in uniaxial tension (sigma0 = 1e5 Pa,
+//! E = 1 GPa, nu = 0.3, plane strain), a two-group copy of it, and case A
+//! (edge crack, K_I = 0.766 MPa sqrt(m)).
+//!
+//! The main binaries are taken from `target/release/` of the workspace and are
+//! brought up to date (built if missing) with `cargo build --release -p lpmsph
+//! --bins` once per test process. Scratch runs go to
+//! `target/test-runs/postprocess/`.
+
+use lpmsph::io::snapshot::{self, Snapshot};
+use lpmsph::model::particles::SolidParticles;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+/// Applied traction of the uniaxial case \[Pa\].
+const SIGMA0: f64 = 1e5;
+/// Young's modulus of the uniaxial case \[Pa\].
+const E: f64 = 1e9;
+/// Poisson's ratio of the uniaxial case.
+const NU: f64 = 0.3;
+/// The probe CSV columns.
+const PROBE_COLUMNS: &str =
+    "time [s],point,particle,x [m],z [m],ux [m],uz [m],vx [m/s],vz [m/s],sxx [Pa],szz [Pa],sxz [Pa],sigma1 [Pa],damage [-]";
+/// The variables of the VTK files, in the solver's order.
+const VARS: [&str; 6] = ["Displacement", "Velocity", "Stress", "Sigma1", "Damage", "Mk"];
+
+/// The workspace root.
+fn workspace() -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    std::fs::canonicalize(&root).unwrap_or(root)
+}
+
+/// A main-package binary in `target/release/`, built (or brought up to date)
+/// once per test process.
+fn main_bin(name: &str) -> PathBuf {
+    static BUILT: OnceLock<Result<(), String>> = OnceLock::new();
+    let target = workspace().join("target");
+    let bins = ["gencase", "lpmsph-solver"].map(|b| target.join("release").join(b));
+    let built = BUILT.get_or_init(|| {
+        // Always asked, not only when missing: binaries older than the library
+        // would write snapshots the freshly built post-processors may not read.
+        // A no-op when they are up to date; waits if another cargo holds the lock.
+        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+        let out = Command::new(&cargo)
+            .current_dir(workspace())
+            .args(["build", "--release", "-p", "lpmsph", "--bins", "--target-dir"])
+            .arg(&target)
+            .output();
+        let why = match out {
+            Ok(o) if o.status.success() => return Ok(()),
+            Ok(o) => format!("{}", String::from_utf8_lossy(&o.stderr)),
+            Err(e) => format!("cannot run {}: {e}", Path::new(&cargo).display()),
+        };
+        if bins.iter().all(|b| b.exists()) {
+            eprintln!("warning: cargo build --release -p lpmsph --bins failed, using the existing binaries: {why}");
+            Ok(())
+        } else {
+            Err(format!(
+                "cargo build --release -p lpmsph --bins failed and {} is missing:\n{why}",
+                target.join("release").display()
+            ))
+        }
+    });
+    if let Err(e) = built {
+        panic!("{e}");
+    }
+    let b = target.join("release").join(name);
+    assert!(b.exists(), "{} missing after the build", b.display());
+    b
+}
+
+/// A fresh scratch directory `target/test-runs/postprocess/<name>`.
+fn scratch(name: &str) -> PathBuf {
+    let d = workspace().join("target/test-runs/postprocess").join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Runs `exe` with `args`.
+fn run(exe: &Path, args: &[&str]) -> Output {
+    Command::new(exe)
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| panic!("{}: {e}", exe.display()))
+}
+
+/// Runs `exe` with `args` and asserts it succeeds; returns stdout.
+fn run_ok(exe: &Path, args: &[&str]) -> String {
+    let o = run(exe, args);
+    assert!(
+        o.status.success(),
+        "{} {args:?} failed: {}",
+        exe.display(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// gencase then lpmsph-solver on `case` into `dir`.
+fn pipeline(case: &Path, dir: &Path, vars: &[&str]) {
+    let mut args = vec![case.to_str().unwrap(), dir.to_str().unwrap(), "--quiet"];
+    for v in vars {
+        args.extend(["--var", v]);
+    }
+    run_ok(&main_bin("gencase"), &args);
+    run_ok(&main_bin("lpmsph-solver"), &[dir.to_str().unwrap(), "--quiet"]);
+}
+
+/// The uniaxial tension run, made once per test process.
+fn uniaxial() -> &'static Path {
+    static RUN: OnceLock<PathBuf> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let d = scratch("uniaxial");
+        pipeline(&workspace().join("xml_cases/uniaxial_tension/Uniaxial_Def.xml"), &d, &[]);
+        d
+    })
+}
+
+/// The path of a postprocess binary.
+fn tool(name: &str) -> PathBuf {
+    PathBuf::from(match name {
+        "lpmsph-probe" => env!("CARGO_BIN_EXE_lpmsph-probe"),
+        "lpmsph-vtk" => env!("CARGO_BIN_EXE_lpmsph-vtk"),
+        "lpmsph-sif" => env!("CARGO_BIN_EXE_lpmsph-sif"),
+        _ => unreachable!("no tool {name}"),
+    })
+}
+
+/// Runs a postprocess binary that must fail and returns its one stderr line,
+/// checking the contract: non-zero exit, no panic, exactly one line
+/// `<prog>: error: ...`.
+fn one_line_error(prog: &str, args: &[&str]) -> String {
+    let o = run(&tool(prog), args);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(
+        matches!(o.status.code(), Some(c) if c != 0),
+        "{prog} {args:?}: expected a failure, got {:?} ({err:?})",
+        o.status
+    );
+    assert!(!err.contains("panicked"), "{prog} panicked: {err:?}");
+    assert!(
+        err.ends_with('\n') && err.matches('\n').count() == 1,
+        "{prog}: expected one stderr line, got {err:?}"
+    );
+    let line = err.trim_end().to_string();
+    assert!(line.starts_with(&format!("{prog}: error: ")), "{line:?}");
+    println!("{line}");
+    line
+}
+
+/// Particles and snapshots (output order) of a run.
+fn state(dir: &Path) -> (SolidParticles, Vec<Snapshot>) {
+    let p = lpmsph::io::particle_file::read(&dir.join("particles.lpm")).unwrap();
+    let s: Vec<Snapshot> = snapshot::list(dir).iter().map(|f| snapshot::read(f).unwrap()).collect();
+    assert!(!s.is_empty(), "{}: no snapshots", dir.display());
+    (p, s)
+}
+
+/// A probe CSV: the comment lines, then the rows of numbers under the column header.
+fn read_probes(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let comments: Vec<String> = text.lines().take_while(|l| l.starts_with('#')).map(String::from).collect();
+    let mut rest = text.lines().skip(comments.len());
+    assert_eq!(rest.next(), Some(PROBE_COLUMNS), "{}: column header", path.display());
+    let rows: Vec<Vec<f64>> = rest
+        .map(|l| l.split(',').map(|x| x.parse().unwrap_or_else(|_| panic!("{l:?}"))).collect())
+        .collect();
+    assert!(
+        rows.iter().all(|r| r.len() == 14),
+        "{}: rows of 14 columns expected",
+        path.display()
+    );
+    (comments, rows)
+}
+
+/// Asserts |a - b| <= tol |b| (or <= tol when b = 0).
+fn close(a: f64, b: f64, tol: f64, what: &str) {
+    let scale = if b == 0.0 { 1.0 } else { b.abs() };
+    assert!(
+        (a - b).abs() <= tol * scale,
+        "{what}: {a:e}, expected {b:e} (relative tolerance {tol:e})"
+    );
+}
+
+/// Every row of a probe CSV matches the snapshot fields of its particle.
+fn check_rows_against_snapshots(p: &SolidParticles, snaps: &[Snapshot], rows: &[Vec<f64>], points: usize) {
+    assert_eq!(rows.len(), points * snaps.len(), "one row per point per snapshot");
+    for (r, row) in rows.iter().enumerate() {
+        let s = &snaps[r / points];
+        let i = row[2] as usize;
+        assert_eq!(row[1] as usize, r % points, "row {r}: point index");
+        close(row[0], s.time, 1e-8, "time");
+        let f = &s.fields;
+        let want = [
+            p.pos[i][0],
+            p.pos[i][1],
+            f.u[i][0],
+            f.u[i][1],
+            f.v[i][0],
+            f.v[i][1],
+            f.stress[i][0],
+            f.stress[i][1],
+            f.stress[i][2],
+            f.sigma1(i),
+            lpmsph::model::particles::damage_of(p.initial[i], f.intact[i]),
+        ];
+        for (k, w) in want.iter().enumerate() {
+            close(
+                row[3 + k],
+                *w,
+                1e-8,
+                &format!("row {r}, column {}", PROBE_COLUMNS.split(',').nth(3 + k).unwrap()),
+            );
+        }
+    }
+}
+
+#[test]
+fn probe_centre_carries_the_applied_traction() {
+    let d = uniaxial();
+    let out = d.join("probe_centre.csv");
+    let stdout = run_ok(
+        &tool("lpmsph-probe"),
+        &[d.to_str().unwrap(), "--point", "0.1,0.05", "--out", out.to_str().unwrap()],
+    );
+    assert!(stdout.contains("wrote"), "{stdout}");
+    let (comments, rows) = read_probes(&out);
+    let (p, snaps) = state(d);
+    // The centre is a lattice node between 4 particles: the tie is reported.
+    let point = comments
+        .iter()
+        .find(|l| l.starts_with("# point 0"))
+        .expect("a comment naming the particle of point 0");
+    assert!(point.contains("4 particles tie") && point.contains("took the first"), "{point}");
+    check_rows_against_snapshots(&p, &snaps, &rows, 1);
+    assert!(rows.windows(2).all(|w| w[1][0] > w[0][0]), "times must increase");
+    let (first, last) = (&rows[0], rows.last().unwrap());
+    assert_eq!(first[0], 0.0, "the first snapshot is the initial state");
+    assert!(
+        first[5..13].iter().all(|&x| x == 0.0),
+        "initial state at rest and unstressed: {first:?}"
+    );
+    // Static equilibrium: sxx = sigma0, szz = sxz = 0, sigma1 = sxx, no damage.
+    println!(
+        "centre: sxx = {:.6e} Pa ({:+.3} %), szz = {:.3e} Pa, sxz = {:.3e} Pa",
+        last[9],
+        100.0 * (last[9] / SIGMA0 - 1.0),
+        last[10],
+        last[11]
+    );
+    close(last[9], SIGMA0, 0.01, "centre sxx");
+    assert!(
+        last[10].abs() < 0.01 * SIGMA0 && last[11].abs() < 0.01 * SIGMA0,
+        "centre szz, sxz: {last:?}"
+    );
+    close(last[12], last[9], 1e-6, "centre sigma1 = sxx");
+    assert_eq!(last[13], 0.0, "no damage under 1e5 Pa");
+    // Symmetric plate: the centre barely moves compared with the ends (~1e-5 m).
+    assert!(last[5].abs() < 1e-6 && last[6].abs() < 1e-6, "centre displacement: {last:?}");
+}
+
+#[test]
+fn probe_default_out_gives_the_plane_strain_strains() {
+    let d = uniaxial();
+    let default_out = d.join("Probes.csv");
+    let _ = std::fs::remove_file(&default_out);
+    // Interior points: two along x at mid-height, two along z at mid-length.
+    let pts = ["0.05,0.05", "0.15,0.05", "0.1,0.025", "0.1,0.075"];
+    let mut args = vec![d.to_str().unwrap(), "--mk", "1"];
+    for p in &pts {
+        args.extend(["--point", p]);
+    }
+    run_ok(&tool("lpmsph-probe"), &args);
+    let (comments, rows) = read_probes(&default_out);
+    assert!(comments[0].contains("mk = 1"), "{comments:?}");
+    let (p, snaps) = state(d);
+    check_rows_against_snapshots(&p, &snaps, &rows, pts.len());
+    let last = &rows[rows.len() - pts.len()..];
+    // Plane strain: exx = (1 - nu^2) sigma0 / E, ezz = -nu (1 + nu) sigma0 / E.
+    let exx = (last[1][5] - last[0][5]) / (last[1][3] - last[0][3]);
+    let ezz = (last[3][6] - last[2][6]) / (last[3][4] - last[2][4]);
+    let (exx_ref, ezz_ref) = ((1.0 - NU * NU) * SIGMA0 / E, -NU * (1.0 + NU) * SIGMA0 / E);
+    println!("exx = {exx:.5e} (reference {exx_ref:.5e}), ezz = {ezz:.5e} (reference {ezz_ref:.5e})");
+    close(exx, exx_ref, 0.02, "exx");
+    close(ezz, ezz_ref, 0.02, "ezz");
+}
+
+#[test]
+fn probe_bad_input_fails_in_one_line() {
+    let d = uniaxial();
+    let ds = d.to_str().unwrap();
+    let l = one_line_error("lpmsph-probe", &[ds]);
+    assert!(l.contains("no --point"), "{l}");
+    let l = one_line_error("lpmsph-probe", &[ds, "--point", "0.1,abc"]);
+    assert!(l.contains("'abc'") && l.contains("X,Z"), "{l}");
+    let l = one_line_error("lpmsph-probe", &[ds, "--point", "0.1,0.05,0"]);
+    assert!(l.contains("X,Z"), "{l}");
+    let l = one_line_error("lpmsph-probe", &[ds, "--point", "nan,0.05"]);
+    assert!(l.contains("finite"), "{l}");
+    let l = one_line_error("lpmsph-probe", &[ds, "--point", "0.1,0.05", "--mk", "7"]);
+    assert!(l.contains("--mk 7") && l.contains("mk = 1"), "{l}");
+    // A run directory without snapshots (the case read from the real run).
+    let empty = scratch("probe_no_snapshots");
+    let l = one_line_error("lpmsph-probe", &[empty.to_str().unwrap(), "--case", ds, "--point", "0.1,0.05"]);
+    assert!(l.contains("no snapshots"), "{l}");
+    assert!(!empty.join("Probes.csv").exists());
+}
+
+/// The `<DataArray>` tags of a .vtu: (name, RangeMin, RangeMax) (vtkio writes
+/// the tags as plain XML; only the arrays are base64).
+fn data_arrays(vtu: &str) -> Vec<(String, f64, f64)> {
+    let attr = |tag: &str, key: &str| -> Option<String> {
+        let i = tag.find(&format!(" {key}=\""))? + key.len() + 3;
+        Some(tag[i..i + tag[i..].find('"')?].to_string())
+    };
+    vtu.split("<DataArray")
+        .skip(1)
+        .map(|t| &t[..t.find('>').unwrap()])
+        .map(|t| {
+            let num = |k: &str| attr(t, k).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN);
+            (attr(t, "Name").unwrap(), num("RangeMin"), num("RangeMax"))
+        })
+        .collect()
+}
+
+/// `NumberOfPoints` of a .vtu.
+fn number_of_points(vtu: &str) -> usize {
+    let i = vtu.find("NumberOfPoints=\"").expect("NumberOfPoints") + 16;
+    vtu[i..i + vtu[i..].find('"').unwrap()].parse().unwrap()
+}
+
+/// The (timestep, file) entries of a .pvd.
+fn pvd_entries(pvd: &str) -> Vec<(f64, String)> {
+    let attr = |tag: &str, key: &str| {
+        let i = tag.find(&format!("{key}=\"")).unwrap() + key.len() + 2;
+        tag[i..i + tag[i..].find('"').unwrap()].to_string()
+    };
+    pvd.split("<DataSet")
+        .skip(1)
+        .map(|t| (attr(t, "timestep").parse().unwrap(), attr(t, "file")))
+        .collect()
+}
+
+/// Checks an export: one .vtu per snapshot listed in the pvd with its time,
+/// each with `points` points and exactly the arrays `vars`; Sigma1 and Mk
+/// ranges equal those of the particles `keep` in the snapshot.
+fn check_export(out: &Path, snaps: &[&Snapshot], p: &SolidParticles, keep: &[usize], vars: &[&str]) {
+    let pvd = std::fs::read_to_string(out.join("Part.pvd")).unwrap();
+    let entries = pvd_entries(&pvd);
+    assert_eq!(entries.len(), snaps.len(), "the pvd lists one file per snapshot: {pvd}");
+    let vtus = std::fs::read_dir(out)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.path().extension().is_some_and(|x| x == "vtu"))
+        .count();
+    assert_eq!(vtus, snaps.len(), "one .vtu per snapshot in {}", out.display());
+    for ((t, file), s) in entries.iter().zip(snaps) {
+        assert_eq!(file, &format!("Part_{:04}.vtu", s.index));
+        close(*t, s.time, 1e-8, "pvd timestep");
+        let vtu = std::fs::read_to_string(out.join(file)).unwrap();
+        assert_eq!(number_of_points(&vtu), keep.len(), "{file}: points");
+        let arrays = data_arrays(&vtu);
+        let names: Vec<&str> = arrays.iter().map(|a| a.0.as_str()).filter(|n| VARS.contains(n)).collect();
+        assert_eq!(names, vars, "{file}: point data arrays");
+        for (name, lo, hi) in &arrays {
+            let v: Vec<f64> = match name.as_str() {
+                "Sigma1" => keep.iter().map(|&i| s.fields.sigma1(i)).collect(),
+                "Mk" => keep.iter().map(|&i| p.mk[i] as f64).collect(),
+                _ => continue,
+            };
+            // Written as f32: compare in f32.
+            let (vlo, vhi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x as f32 as f64), b.max(x as f32 as f64))
+            });
+            close(*lo, vlo, 1e-6, &format!("{file}: {name} RangeMin"));
+            close(*hi, vhi, 1e-6, &format!("{file}: {name} RangeMax"));
+        }
+    }
+}
+
+#[test]
+fn vtk_onlymk_and_vars_select_what_is_written() {
+    let d = uniaxial();
+    let out = d.join("vtk_sigma1");
+    let _ = std::fs::remove_dir_all(&out);
+    let stdout = run_ok(
+        &tool("lpmsph-vtk"),
+        &[
+            d.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--onlymk",
+            "1",
+            "--vars",
+            "Sigma1",
+        ],
+    );
+    println!("{stdout}");
+    let (p, snaps) = state(d);
+    let all: Vec<usize> = (0..p.len()).collect();
+    check_export(&out, &snaps.iter().collect::<Vec<_>>(), &p, &all, &["Sigma1"]);
+    let last = std::fs::read_to_string(out.join(format!("Part_{:04}.vtu", snaps.last().unwrap().index))).unwrap();
+    assert!(last.contains("Name=\"Sigma1\"") && !last.contains("Name=\"Displacement\""));
+    // The loaded plate: sigma1 between half the traction (free corners and ends) and a little above it.
+    let (_, lo, hi) = data_arrays(&last).into_iter().find(|a| a.0 == "Sigma1").unwrap();
+    assert!(lo > 0.4 * SIGMA0 && hi < 1.1 * SIGMA0, "sigma1 range {lo:e} .. {hi:e}");
+}
+
+#[test]
+fn vtk_defaults_write_all_variables_of_the_chosen_snapshots() {
+    let d = uniaxial();
+    let (p, snaps) = state(d);
+    let k = snaps.last().unwrap().index.to_string();
+    let out = d.join("vtk_all_last");
+    let _ = std::fs::remove_dir_all(&out);
+    run_ok(
+        &tool("lpmsph-vtk"),
+        &[d.to_str().unwrap(), "--out", out.to_str().unwrap(), "--first", &k, "--last", &k],
+    );
+    let all: Vec<usize> = (0..p.len()).collect();
+    check_export(&out, &[snaps.last().unwrap()], &p, &all, &VARS);
+    // Names are matched ignoring case, written in the solver's order, once.
+    let out2 = d.join("vtk_case");
+    let _ = std::fs::remove_dir_all(&out2);
+    run_ok(
+        &tool("lpmsph-vtk"),
+        &[
+            d.to_str().unwrap(),
+            "--out",
+            out2.to_str().unwrap(),
+            "--vars",
+            "mk,SIGMA1,Mk",
+            "--last",
+            "0",
+        ],
+    );
+    check_export(&out2, &[&snaps[0]], &p, &all, &["Sigma1", "Mk"]);
+}
+
+#[test]
+fn vtk_bad_input_fails_in_one_line() {
+    let d = uniaxial();
+    let ds = d.to_str().unwrap();
+    let out = d.join("vtk_bad");
+    let os = out.to_str().unwrap();
+    let l = one_line_error("lpmsph-vtk", &[ds, "--out", os, "--vars", "Sigma1,Pressure"]);
+    assert!(l.contains("'Pressure'"), "{l}");
+    for v in VARS {
+        assert!(l.contains(v), "the error must list the valid variables: {l}");
+    }
+    let l = one_line_error("lpmsph-vtk", &[ds, "--out", os, "--onlymk", "2,3"]);
+    assert!(l.contains("selects no particle") && l.contains("mk = 1"), "{l}");
+    let l = one_line_error("lpmsph-vtk", &[ds, "--out", os, "--onlymk", "one"]);
+    assert!(l.contains("'one'"), "{l}");
+    let l = one_line_error("lpmsph-vtk", &[ds, "--out", os, "--first", "99"]);
+    assert!(l.contains("no snapshot"), "{l}");
+    let l = one_line_error("lpmsph-vtk", &[ds, "--out", os, "--first", "1", "--last", "0"]);
+    assert!(l.contains("--first 1"), "{l}");
+    assert!(!out.join("Part.pvd").exists(), "a failed export writes nothing");
+}
+
+#[test]
+fn two_groups_probe_mk_and_vtk_onlymk_subset() {
+    // The uniaxial plate drawn as two groups: mk 1 for x < 0.1, mk 2 for x > 0.1
+    // (bonded across: one body), the right traction on mk 2.
+    let good = std::fs::read_to_string(workspace().join("xml_cases/uniaxial_tension/Uniaxial_Def.xml")).unwrap();
+    let edits = [
+        (
+            "                    </drawbox>\n",
+            "                    </drawbox>\n                    <setmksolid mk=\"2\" />\n                    <drawbox>\n                        <point x=\"0.1\" y=\"0\" z=\"0\" />\n                        <size x=\"0.1\" y=\"0\" z=\"0.1\" />\n                    </drawbox>\n",
+        ),
+        ("<solid mk=\"1\" material=\"m\" />", "<solid mk=\"1\" material=\"m\" />\n            <solid mk=\"2\" material=\"m\" />"),
+        ("<traction name=\"right\" mk=\"1\"", "<traction name=\"right\" mk=\"2\""),
+    ];
+    let mut xml = good;
+    for (from, to) in edits {
+        assert!(xml.contains(from), "the uniaxial case has no {from:?}");
+        xml = xml.replacen(from, to, 1);
+    }
+    let d = scratch("two_groups");
+    let case = d.join("TwoGroups_Def.xml");
+    std::fs::write(&case, xml).unwrap();
+    let run_dir = d.join("run");
+    pipeline(&case, &run_dir, &[]);
+    let rs = run_dir.to_str().unwrap();
+    let (p, snaps) = state(&run_dir);
+    let mk2: Vec<usize> = (0..p.len()).filter(|&i| p.mk[i] == 2).collect();
+    assert!(!mk2.is_empty() && mk2.len() < p.len());
+
+    // --mk 2 at the centre: the nearest particle right of x = 0.1 (2 tie, not 4).
+    let probes = d.join("probe.csv");
+    run_ok(
+        &tool("lpmsph-probe"),
+        &[rs, "--mk", "2", "--point", "0.1,0.05", "--out", probes.to_str().unwrap()],
+    );
+    let (comments, rows) = read_probes(&probes);
+    check_rows_against_snapshots(&p, &snaps, &rows, 1);
+    let last = rows.last().unwrap();
+    assert_eq!(p.mk[last[2] as usize], 2);
+    assert!(last[3] > 0.1, "particle at x = {}", last[3]);
+    assert!(comments.iter().any(|l| l.contains("2 particles tie")), "{comments:?}");
+    close(last[9], SIGMA0, 0.01, "sxx at the group interface");
+
+    // --onlymk 2: half the particles, Mk all 2.
+    let out = d.join("vtk_mk2");
+    run_ok(
+        &tool("lpmsph-vtk"),
+        &[
+            rs,
+            "--out",
+            out.to_str().unwrap(),
+            "--onlymk",
+            "2",
+            "--vars",
+            "Mk,Sigma1,Displacement",
+        ],
+    );
+    check_export(&out, &snaps.iter().collect::<Vec<_>>(), &p, &mk2, &["Displacement", "Sigma1", "Mk"]);
+    let vtu = std::fs::read_to_string(out.join(format!("Part_{:04}.vtu", snaps.last().unwrap().index))).unwrap();
+    let (_, lo, hi) = data_arrays(&vtu).into_iter().find(|a| a.0 == "Mk").unwrap();
+    assert_eq!((lo, hi), (2.0, 2.0));
+    // Both groups together are the whole plate; an mk with no particle is only warned about.
+    let both = d.join("vtk_both");
+    let o = run(
+        &tool("lpmsph-vtk"),
+        &[rs, "--out", both.to_str().unwrap(), "--onlymk", "1,2,5", "--vars", "Mk"],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("mk = 5 has no particles"));
+    let all: Vec<usize> = (0..p.len()).collect();
+    check_export(&both, &snaps.iter().collect::<Vec<_>>(), &p, &all, &["Mk"]);
+}
+
+#[test]
+fn sif_of_case_a_rb_at_dp_0_1_mm() {
+    let d = scratch("case_a_rb_1e-4");
+    pipeline(&workspace().join("xml_cases/A_edge_crack_sif/CaseA_RB_Def.xml"), &d, &["dp=1e-4"]);
+    let stdout = run_ok(&tool("lpmsph-sif"), &[d.to_str().unwrap()]);
+    println!("{stdout}");
+    let csv = std::fs::read_to_string(d.join("SIF.csv")).expect("SIF.csv written");
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("time [s],crack,method,particle,x [m],z [m],sigma1 [Pa],K_I [Pa m^0.5]")
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let (_, snaps) = state(&d);
+    assert_eq!(rows.len(), snaps.len(), "one row per snapshot (one crack)");
+    let last = rows.last().unwrap();
+    assert_eq!((last[1], last[2]), ("edge", "RB"));
+    let k: f64 = last[7].parse().unwrap();
+    let k_ref = 0.766e6;
+    println!(
+        "case A RB dp = 0.1 mm: K_I = {k:.5e} Pa m^0.5, error {:+.3} %",
+        100.0 * (k / k_ref - 1.0)
+    );
+    close(k, k_ref, 0.03, "K_I");
+    assert!(stdout.contains("crack edge: K_I ="), "{stdout}");
+}
