@@ -15,3 +15,13 @@ pub mod io;
 pub mod model;
 pub mod solver;
 pub mod stages;
+
+/// `println!` that ignores a closed standard output (`gencase ... | head`
+/// must not panic with a broken pipe).
+#[macro_export]
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}

@@ -103,7 +103,7 @@ fn case_a_float32_matches_float64() {
         "case A dp = 0.1 mm: K_I f32 = {k32:.6e}, f64 = {k64:.6e}, difference {:.4} %",
         100.0 * (k32 / k64 - 1.0)
     );
-    assert!((k32 / k64 - 1.0).abs() < 1e-3);
+    assert!((k32 / k64 - 1.0).abs() < 1e-4, "f32 and f64 differ by more than 1e-4");
 }
 
 #[test]

@@ -75,8 +75,8 @@ fn run(args: &Args) -> Result<(), String> {
     // The resolved case is written last: a directory without it is incomplete.
     lpmsph::io::write_atomic(&args.outdir.join("case.xml"), xml.as_bytes()).map_err(|e| format!("{}: {e}", args.outdir.display()))?;
     if !args.quiet {
-        println!("gencase: case '{}' -> {}", case.name, args.outdir.display());
-        println!(
+        lpmsph::say!("gencase: case '{}' -> {}", case.name, args.outdir.display());
+        lpmsph::say!(
             "  dp = {:e} m, {} particles, {} bonds ({} removed by cracks)",
             case.dp,
             particles.len(),
@@ -86,7 +86,7 @@ fn run(args: &Args) -> Result<(), String> {
         for (m, mat) in case.materials.iter().enumerate() {
             let c = mat.lattice_constants(case.dp);
             let count = particles.material.iter().filter(|&&x| x as usize == m).count();
-            println!(
+            lpmsph::say!(
                 "  material '{}': {count} particles, {}, k1 = {:.4e}, k2 = {:.4e}, T = {:.4e} N/m, c_L = {:.1} m/s, dt_crit = {:.4e} s",
                 mat.name,
                 mat.plane.name(),
@@ -98,10 +98,10 @@ fn run(args: &Args) -> Result<(), String> {
             );
         }
         for (b, m) in case.boundaries.iter().zip(&bc.members) {
-            println!("  boundary '{}' ({}): {} particles", b.name, b.kind.element(), m.len());
+            lpmsph::say!("  boundary '{}' ({}): {} particles", b.name, b.kind.element(), m.len());
         }
         for f in &fronts {
-            println!(
+            lpmsph::say!(
                 "  crack '{}' ({}): start ({:e}, {:e}), tip ({:e}, {:e}) m on the lattice, {} crack-front particle(s)",
                 f.crack.name,
                 f.crack.method.name(),
@@ -112,7 +112,7 @@ fn run(args: &Args) -> Result<(), String> {
                 f.particles.len()
             );
         }
-        println!(
+        lpmsph::say!(
             "  dt = {dt:.4e} s ({:.3} x stable), {} steps to TimeMax = {:e} s",
             dt / dt_crit,
             (case.exec.time_max / dt).ceil(),

@@ -114,9 +114,9 @@ fn measure<R: Real>(text: &str, threads: usize, seconds: f64) -> (usize, usize, 
 
 fn main() {
     let a = Args::parse();
-    println!("lpmsph-bench: LPM step (bond_sums + bond_force + integrate), CPU backend");
-    println!("| particles | threads | precision | steps | wall [s] | particle-bond updates/s | particle-steps/s | CPU use |");
-    println!("|---:|---:|---|---:|---:|---:|---:|---:|");
+    lpmsph::say!("lpmsph-bench: LPM step (bond_sums + bond_force + integrate), CPU backend");
+    lpmsph::say!("| particles | threads | precision | steps | wall [s] | particle-bond updates/s | particle-steps/s | CPU use |");
+    lpmsph::say!("|---:|---:|---|---:|---:|---:|---:|---:|");
     for &n in &a.sizes {
         let text = plate_case(n);
         for prec in &a.precisions {
@@ -125,7 +125,7 @@ fn main() {
                     "f64" => measure::<f64>(&text, t, a.seconds),
                     _ => measure::<f32>(&text, t, a.seconds),
                 };
-                println!(
+                lpmsph::say!(
                     "| {np} | {t} | {prec} | {steps} | {wall:.2} | {:.3e} | {:.3e} | {:.0} % |",
                     pb as f64 * steps as f64 / wall,
                     np as f64 * steps as f64 / wall,

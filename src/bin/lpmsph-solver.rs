@@ -43,7 +43,7 @@ fn main() -> ExitCode {
     match run_case(&opts) {
         Ok(s) => {
             if !args.quiet {
-                println!(
+                lpmsph::say!(
                     "lpmsph-solver: {} steps, t = {:.6e} s, {:.2} s wall, {:.3e} particle-bond updates/s{}",
                     s.steps,
                     s.time,

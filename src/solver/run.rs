@@ -199,10 +199,14 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
     let mut damping = relax.as_ref().and_then(|r| r.coefficient).unwrap_or(0.0);
     let mut residual = f64::NAN;
     let mut converged = None;
-    // Rounding floor detection: the best residual so far and checks since it improved.
-    // The displacement norm must also have stopped changing over the window.
-    let (mut best_residual, mut stale_checks, mut mu2_ref) = (f64::INFINITY, 0u32, 0.0f64);
-    const STALE_CHECKS: u32 = 20;
+    // Convergence of dynamic relaxation needs both a small force residual and a
+    // stationary displacement norm: slow modes (bending) keep creeping while the
+    // residual is already small. In f32 the residual has a rounding floor; a
+    // residual that stopped improving counts as at the floor.
+    let (mut best_residual, mut stale_checks) = (f64::INFINITY, 0u32);
+    let mut mu2_history: std::collections::VecDeque<f64> = std::collections::VecDeque::new();
+    const WINDOW: u32 = 20;
+    const STATIONARY: f64 = 1e-6;
     let eps = 1e-9 * dt;
     let mut t = 0.0f64;
     let mut step: u64 = 0;
@@ -309,28 +313,27 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
                     if residual < 0.9 * best_residual {
                         best_residual = residual;
                         stale_checks = 0;
-                        mu2_ref = red.m_u2;
                     } else {
                         stale_checks += 1;
-                        if stale_checks >= STALE_CHECKS && (red.m_u2 - mu2_ref).abs() > 1e-6 * red.m_u2 {
-                            // Still creeping: start a new window.
-                            stale_checks = 0;
-                            mu2_ref = red.m_u2;
-                        }
                     }
+                    mu2_history.push_back(red.m_u2);
+                    if mu2_history.len() > WINDOW as usize + 1 {
+                        mu2_history.pop_front();
+                    }
+                    let window_steps = WINDOW as usize * r.check_every;
+                    let stationary = mu2_history.len() == WINDOW as usize + 1 && (red.m_u2 - mu2_history[0]).abs() <= STATIONARY * red.m_u2;
                     if r.stop && converged.is_none() {
-                        if residual < r.tolerance {
+                        if stationary && residual < r.tolerance {
                             converged = Some((step, residual));
                             log::info!(
-                                "dynamic relaxation converged at step {step} (t = {t:.6e} s): residual {residual:.3e} < {:.1e}",
+                                "dynamic relaxation converged at step {step} (t = {t:.6e} s): residual {residual:.3e} < {:.1e}, displacement norm stationary to {STATIONARY:.0e} over {window_steps} steps",
                                 r.tolerance
                             );
-                        } else if stale_checks >= STALE_CHECKS && best_residual < 1e-2 {
+                        } else if stationary && stale_checks >= WINDOW && best_residual < 1e-2 {
                             converged = Some((step, residual));
                             log::info!(
-                                "dynamic relaxation reached the {} rounding floor at step {step} (t = {t:.6e} s): residual {residual:.3e} and the displacement norm have not changed for {} steps (tolerance {:.1e})",
+                                "dynamic relaxation reached the {} rounding floor at step {step} (t = {t:.6e} s): residual {residual:.3e} (tolerance {:.1e}) has not improved for {window_steps} steps and the displacement norm is stationary to {STATIONARY:.0e}",
                                 R::NAME,
-                                STALE_CHECKS as usize * r.check_every,
                                 r.tolerance
                             );
                         }

@@ -110,7 +110,7 @@ fn run(a: &Args) -> Result<(), String> {
         if dist > p.dp {
             line.push_str(&format!("; warning: more than one Dp ({:e} m) from the point", p.dp));
         }
-        println!("{}", &line[2..]);
+        lpmsph::say!("{}", &line[2..]);
         csv.push_str(&line);
         csv.push('\n');
         picked.push(i);
@@ -139,7 +139,7 @@ fn run(a: &Args) -> Result<(), String> {
     std::fs::File::create(&out)
         .and_then(|mut f| f.write_all(csv.as_bytes()))
         .map_err(|e| format!("{}: {e}", out.display()))?;
-    println!(
+    lpmsph::say!(
         "wrote {} ({} points x {} snapshots)",
         out.display(),
         picked.len(),

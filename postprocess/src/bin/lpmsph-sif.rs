@@ -65,9 +65,9 @@ fn run(a: &Args) -> Result<(), String> {
         .and_then(|mut f| f.write_all(csv.as_bytes()))
         .map_err(|e| format!("{}: {e}", out.display()))?;
     for (name, t, k) in last {
-        println!("crack {name}: K_I = {k:.6e} Pa m^0.5 at t = {t:.6e} s");
+        lpmsph::say!("crack {name}: K_I = {k:.6e} Pa m^0.5 at t = {t:.6e} s");
     }
-    println!("wrote {}", out.display());
+    lpmsph::say!("wrote {}", out.display());
     Ok(())
 }
 

@@ -170,7 +170,7 @@ fn run(a: &Args) -> Result<(), String> {
     }
     let pvd_path = a.out.join("Part.pvd");
     write_pvd(&pvd_path, &pvd).map_err(|e| format!("{}: {e}", pvd_path.display()))?;
-    println!(
+    lpmsph::say!(
         "lpmsph-vtk: {} snapshots, {} of {} particles, variables {} -> {}",
         snaps.len(),
         keep.len(),
