@@ -766,3 +766,45 @@ fn parse_profile(cx: &Ctx, p: &Element) -> R<Profile> {
     }
     Ok(prof)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BASE: &str = include_str!("../../xml_cases/uniaxial_tension/Uniaxial_Def.xml");
+
+    #[test]
+    fn vars_are_substituted_and_overridden() {
+        let c = parse_case(BASE, "u.xml", Path::new("."), &[("dp".into(), "5e-3".into()), ("model".into(), "plane_stress".into())]).unwrap();
+        assert_eq!(c.dp, 5e-3);
+        assert_eq!(c.materials[0].plane, PlaneModel::PlaneStress);
+        assert!(c.vars.iter().any(|(k, v)| k == "dp" && v == "5e-3"));
+    }
+
+    #[test]
+    fn table_profile_from_file() {
+        let dir = std::env::temp_dir().join(format!("lpmsph_profile_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("p.csv"), "time,factor\n0,0\n1e-3,1\n2e-3,0.5\n").unwrap();
+        let text = BASE.replace(
+            r#"<traction name="right" mk="1" face="xmax" x="1e5" units_comment="Pa" />"#,
+            r#"<traction name="right" mk="1" face="xmax" x="1e5"><profile type="table" file="p.csv"/></traction>"#,
+        );
+        let c = parse_case(&text, "u.xml", &dir, &[]).unwrap();
+        let p = &c.boundaries[1].profile;
+        assert_eq!((p.factor(5e-4), p.factor(1.5e-3), p.factor(1.0)), (0.5, 0.75, 0.5));
+        std::fs::write(dir.join("p.csv"), "0,0\n1e-3,x\n").unwrap();
+        let e = parse_case(&text, "u.xml", &dir, &[]).unwrap_err();
+        assert!(e.to_string().contains("p.csv:2"), "{e}");
+    }
+
+    #[test]
+    fn profile_attributes_must_fit_the_type() {
+        let text = BASE.replace(
+            r#"<traction name="right" mk="1" face="xmax" x="1e5" units_comment="Pa" />"#,
+            r#"<traction name="right" mk="1" face="xmax" x="1e5"><profile type="step" duration="1"/></traction>"#,
+        );
+        let e = parse_case(&text, "u.xml", Path::new("."), &[]).unwrap_err();
+        assert!(e.to_string().contains("does not apply to a step profile"), "{e}");
+    }
+}

@@ -156,3 +156,67 @@ pub fn build_bonds(p: &mut SolidParticles) {
     }
     p.initial = p.intact.clone();
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::parse_case;
+    use std::path::Path;
+
+    fn case_with(mainlist: &str, dp: f64) -> Case {
+        let text = format!(
+            r#"<case><casedef><geometry><definition dp="{dp}"><pointmin x="-1" y="0" z="-1"/><pointmax x="1" y="0" z="1"/></definition>
+<commands><mainlist>{mainlist}</mainlist></commands></geometry>
+<materials><material name="m" E="1e9" nu="0.3" rho="1000" model="plane_strain"/></materials>
+<solids><solid mk="1" material="m"/><solid mk="2" material="m"/></solids></casedef>
+<execution><parameters><parameter key="TimeMax" value="1"/><parameter key="TimeOut" value="1"/></parameters></execution></case>"#
+        );
+        parse_case(&text, "t.xml", Path::new("."), &[]).unwrap()
+    }
+
+    #[test]
+    fn box_fills_exactly_its_cells() {
+        let c = case_with(r#"<setmksolid mk="1"/><drawbox><point x="0" y="0" z="0"/><size x="0.2" y="0" z="0.1"/></drawbox>"#, 0.01);
+        let sites = fill_lattice(&c).unwrap();
+        assert_eq!(sites.len(), 20 * 10);
+    }
+
+    #[test]
+    fn circle_and_polygon_fill_their_area() {
+        let dp = 0.005;
+        let c = case_with(r#"<setmksolid mk="1"/><drawcircle radius="0.3"><point x="0" y="0" z="0"/></drawcircle>"#, dp);
+        let area = fill_lattice(&c).unwrap().len() as f64 * dp * dp;
+        let exact = std::f64::consts::PI * 0.09;
+        assert!((area / exact - 1.0).abs() < 0.01, "circle area {area} vs {exact}");
+        // A right triangle with legs 0.4 and 0.6.
+        let c = case_with(
+            r#"<setmksolid mk="1"/><drawpolygon><point x="0" y="0" z="0"/><point x="0.4" y="0" z="0"/><point x="0" y="0" z="0.6"/></drawpolygon>"#,
+            dp,
+        );
+        let area = fill_lattice(&c).unwrap().len() as f64 * dp * dp;
+        assert!((area / 0.12 - 1.0).abs() < 0.02, "triangle area {area}");
+    }
+
+    #[test]
+    fn later_shapes_overwrite_and_void_carves() {
+        let c = case_with(
+            r#"<setmksolid mk="1"/><drawbox><point x="0" y="0" z="0"/><size x="0.4" y="0" z="0.4"/></drawbox>
+<setmksolid mk="2"/><drawbox><point x="0" y="0" z="0"/><size x="0.2" y="0" z="0.4"/></drawbox>
+<setdrawmode mode="void"/><drawcircle radius="0.05"><point x="0.3" y="0" z="0.2"/></drawcircle>"#,
+            0.01,
+        );
+        let sites = fill_lattice(&c).unwrap();
+        let mk2 = sites.iter().filter(|s| s.1 == 2).count();
+        let mk1 = sites.iter().filter(|s| s.1 == 1).count();
+        assert_eq!(mk2, 20 * 40);
+        let hole = 20 * 40 - mk1;
+        let exact = std::f64::consts::PI * 25.0; // radius 5 cells
+        assert!((hole as f64 / exact - 1.0).abs() < 0.1, "hole of {hole} sites");
+        // Bonds: an interior particle has all 8 slots, a corner 3.
+        let p = build_particles(&c).unwrap();
+        let max = p.intact.iter().map(|m| m.count_ones()).max().unwrap();
+        let min = p.intact.iter().map(|m| m.count_ones()).min().unwrap();
+        assert_eq!((max, min), (8, 3));
+        assert_eq!(p.initial_bond_count(), p.intact_bond_count());
+    }
+}
