@@ -135,19 +135,42 @@ fn homogeneous_strain_gives_continuum_stress() {
     use lpmsph::gen::build_particles;
     use lpmsph::solver::boundary::BoundarySetup;
     let base = include_str!("../xml_cases/uniaxial_tension/Uniaxial_Def.xml");
-    for (model, nu) in [("plane_strain", 0.3), ("plane_strain", 0.2), ("plane_stress", 0.3), ("plane_stress", 0.25)] {
-        let case = parse_case(base, "u.xml", std::path::Path::new("."), &[("nu".into(), nu.to_string()), ("model".into(), model.into()), ("dp".into(), "5e-3".into())]).unwrap();
+    for (model, nu) in [
+        ("plane_strain", 0.3),
+        ("plane_strain", 0.2),
+        ("plane_stress", 0.3),
+        ("plane_stress", 0.25),
+    ] {
+        let case = parse_case(
+            base,
+            "u.xml",
+            std::path::Path::new("."),
+            &[
+                ("nu".into(), nu.to_string()),
+                ("model".into(), model.into()),
+                ("dp".into(), "5e-3".into()),
+            ],
+        )
+        .unwrap();
         let p = build_particles(&case).unwrap();
         let bc = BoundarySetup::new(&case, &p).unwrap();
         let m = &case.materials[0];
         let (mu, lam) = (m.mu(), m.lambda_2d());
         let eps = [1e-6, -0.4e-6, 0.7e-6]; // exx, ezz, exz (tensor shear)
-        let u: Vec<[f64; 2]> = p.pos.iter().map(|x| [eps[0] * x[0] + eps[2] * x[1], eps[2] * x[0] + eps[1] * x[1]]).collect();
+        let u: Vec<[f64; 2]> = p
+            .pos
+            .iter()
+            .map(|x| [eps[0] * x[0] + eps[2] * x[1], eps[2] * x[0] + eps[1] * x[1]])
+            .collect();
         let mut s = CpuSolid::<f64>::new(&case, &p, &bc, 1);
         s.set_state(&u, &vec![[0.0; 2]; p.len()]);
         s.bond_sums();
         let (f, _) = s.fields();
-        let expect = [lam * (eps[0] + eps[1]) + 2.0 * mu * eps[0], lam * (eps[0] + eps[1]) + 2.0 * mu * eps[1], 2.0 * mu * eps[2]];
+        let expect = [
+            lam * (eps[0] + eps[1]) + 2.0 * mu * eps[0],
+            lam * (eps[0] + eps[1]) + 2.0 * mu * eps[1],
+            2.0 * mu * eps[2],
+        ];
         let scale = expect.iter().map(|x| x.abs()).fold(0.0, f64::max);
         let mut worst = 0.0f64;
         for i in 0..p.len() {

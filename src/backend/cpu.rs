@@ -8,7 +8,7 @@ use crate::model::lattice::{NO_NEIGHBOUR, SLOTS, SLOT_LAYER};
 use crate::model::particles::SolidParticles;
 use crate::model::real::Real;
 use crate::solver::boundary::BoundarySetup;
-use crate::stages::bond::{bond_force, bond_stiffness, kinematics, SlotGeometry};
+use crate::stages::bond::{bond_force, bond_stiffness, kinematics, BondKinematics, SlotGeometry};
 use rayon::prelude::*;
 
 const MIN_LEN: usize = 512;
@@ -41,6 +41,9 @@ pub struct CpuSolid<R: Real> {
     pub acc: Vec<[R; 2]>,
     /// T_I S_I^l per layer.
     ts: Vec<[R; 2]>,
+    /// Elongation of each slot from the last bond-sum stage, reused by the
+    /// force stage (the current length is |X| + dL, so no second square root).
+    dl: Vec<[R; SLOTS]>,
     /// One material everywhere: the bond stiffness is the particle's own (no
     /// read of the neighbour's).
     uniform_k: bool,
@@ -80,6 +83,7 @@ impl<R: Real> CpuSolid<R> {
             v: vec![[R::ZERO; 2]; n],
             acc: vec![[R::ZERO; 2]; n],
             ts: vec![[R::ZERO; 2]; n],
+            dl: vec![[R::ZERO; SLOTS]; n],
             uniform_k: p.material.iter().all(|&m| m == p.material[0]),
             load_group: bc.load_group.clone(),
             constraint_group: bc.constraint_group.clone(),
@@ -104,32 +108,41 @@ impl<R: Real> CpuSolid<R> {
         self.v = v.iter().map(|x| r2(*x)).collect();
     }
 
-    /// Same-layer sums S_I^l of particle `i` (unscaled).
+    /// Same-layer sums S_I^l of particle `i` (unscaled) and the elongation of each slot.
     #[inline(always)]
-    fn sums_of(&self, i: usize) -> [R; 2] {
+    fn sums_of(&self, i: usize) -> ([R; 2], [R; SLOTS]) {
         let ui = self.u[i];
         let m = self.intact[i];
         let mut s = [R::ZERO; 2];
+        let mut dl = [R::ZERO; SLOTS];
         for slot in 0..SLOTS {
             let j = self.nbr[i][slot] as usize;
             let b = kinematics(self.geo.x[slot], self.geo.len[slot], ui, self.u[j]);
             let on = if (m >> slot) & 1 == 1 { R::ONE } else { R::ZERO };
             s[SLOT_LAYER[slot]] += on * b.dl;
+            dl[slot] = b.dl;
         }
-        s
+        (s, dl)
     }
 
-    /// Internal force on particle `i` from the current sums.
+    /// Internal force on particle `i` from the current sums and elongations.
     #[inline(always)]
     fn force_of(&self, i: usize) -> [R; 2] {
         let ui = self.u[i];
         let m = self.intact[i];
         let (ki, tsi) = (self.k[i], self.ts[i]);
+        let dli = &self.dl[i];
         let mut f = [R::ZERO; 2];
         for slot in 0..SLOTS {
             let j = self.nbr[i][slot] as usize;
             let l = SLOT_LAYER[slot];
-            let b = kinematics(self.geo.x[slot], self.geo.len[slot], ui, self.u[j]);
+            let uj = self.u[j];
+            let x = self.geo.x[slot];
+            let b = BondKinematics {
+                dl: dli[slot],
+                r: [x[0] + ui[0] - uj[0], x[1] + ui[1] - uj[1]],
+                len: self.geo.len[slot] + dli[slot],
+            };
             let on = if (m >> slot) & 1 == 1 { R::ONE } else { R::ZERO };
             let k = if self.uniform_k {
                 ki[l]
@@ -168,7 +181,7 @@ impl<R: Real> CpuSolid<R> {
             e_bond += 0.25 * k.to_f64() * b.dl.to_f64() * b.dl.to_f64();
         }
         let w = -self.inv_2v[i].to_f64();
-        let sums = self.sums_of(i);
+        let (sums, _) = self.sums_of(i);
         let t = self.t[i].to_f64();
         let e_nl = 0.5 * t * (sums[0].to_f64().powi(2) + sums[1].to_f64().powi(2));
         ([s[0] * w, s[1] * w, s[2] * w], e_bond + e_nl)
@@ -194,13 +207,20 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
 
     fn bond_sums(&mut self) {
         let mut ts = std::mem::take(&mut self.ts);
+        let mut dl = std::mem::take(&mut self.dl);
         let this = &*self;
-        ts.par_iter_mut().with_min_len(MIN_LEN).enumerate().for_each(|(i, out)| {
-            let s = this.sums_of(i);
-            let t = this.t[i];
-            *out = [t * s[0], t * s[1]];
-        });
+        ts.par_iter_mut()
+            .zip(dl.par_iter_mut())
+            .with_min_len(MIN_LEN)
+            .enumerate()
+            .for_each(|(i, (out, d))| {
+                let (s, e) = this.sums_of(i);
+                let t = this.t[i];
+                *out = [t * s[0], t * s[1]];
+                *d = e;
+            });
         self.ts = ts;
+        self.dl = dl;
     }
 
     fn bond_force(&mut self, input: &ForceInput) -> ForceReductions {

@@ -420,11 +420,21 @@ mod tests {
         assert_eq!(Profile::Constant.factor(-1.0), 1.0);
         let s = Profile::Step { start: 1.0 };
         assert_eq!((s.factor(0.999), s.factor(1.0)), (0.0, 1.0));
-        let r = Profile::Ramp { start: 1.0, duration: 2.0, saturate: true };
+        let r = Profile::Ramp {
+            start: 1.0,
+            duration: 2.0,
+            saturate: true,
+        };
         assert_eq!((r.factor(0.0), r.factor(2.0), r.factor(10.0)), (0.0, 0.5, 1.0));
-        let u = Profile::Ramp { start: 0.0, duration: 2.0, saturate: false };
+        let u = Profile::Ramp {
+            start: 0.0,
+            duration: 2.0,
+            saturate: false,
+        };
         assert_eq!(u.factor(10.0), 5.0);
-        let t = Profile::Table { points: vec![(0.0, 0.0), (1.0, 2.0), (3.0, 0.0)] };
+        let t = Profile::Table {
+            points: vec![(0.0, 0.0), (1.0, 2.0), (3.0, 0.0)],
+        };
         assert_eq!((t.factor(-1.0), t.factor(0.5), t.factor(2.0), t.factor(9.0)), (0.0, 1.0, 1.0, 0.0));
     }
 }

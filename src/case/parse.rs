@@ -775,7 +775,13 @@ mod tests {
 
     #[test]
     fn vars_are_substituted_and_overridden() {
-        let c = parse_case(BASE, "u.xml", Path::new("."), &[("dp".into(), "5e-3".into()), ("model".into(), "plane_stress".into())]).unwrap();
+        let c = parse_case(
+            BASE,
+            "u.xml",
+            Path::new("."),
+            &[("dp".into(), "5e-3".into()), ("model".into(), "plane_stress".into())],
+        )
+        .unwrap();
         assert_eq!(c.dp, 5e-3);
         assert_eq!(c.materials[0].plane, PlaneModel::PlaneStress);
         assert!(c.vars.iter().any(|(k, v)| k == "dp" && v == "5e-3"));

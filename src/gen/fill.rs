@@ -176,7 +176,10 @@ mod tests {
 
     #[test]
     fn box_fills_exactly_its_cells() {
-        let c = case_with(r#"<setmksolid mk="1"/><drawbox><point x="0" y="0" z="0"/><size x="0.2" y="0" z="0.1"/></drawbox>"#, 0.01);
+        let c = case_with(
+            r#"<setmksolid mk="1"/><drawbox><point x="0" y="0" z="0"/><size x="0.2" y="0" z="0.1"/></drawbox>"#,
+            0.01,
+        );
         let sites = fill_lattice(&c).unwrap();
         assert_eq!(sites.len(), 20 * 10);
     }
@@ -184,7 +187,10 @@ mod tests {
     #[test]
     fn circle_and_polygon_fill_their_area() {
         let dp = 0.005;
-        let c = case_with(r#"<setmksolid mk="1"/><drawcircle radius="0.3"><point x="0" y="0" z="0"/></drawcircle>"#, dp);
+        let c = case_with(
+            r#"<setmksolid mk="1"/><drawcircle radius="0.3"><point x="0" y="0" z="0"/></drawcircle>"#,
+            dp,
+        );
         let area = fill_lattice(&c).unwrap().len() as f64 * dp * dp;
         let exact = std::f64::consts::PI * 0.09;
         assert!((area / exact - 1.0).abs() < 0.01, "circle area {area} vs {exact}");
