@@ -27,16 +27,43 @@ pub fn crack_fronts(case: &Case, p: &SolidParticles) -> Vec<CrackFront> {
         .collect()
 }
 
-/// K_I of a crack: the largest sigma_1 over its front particles times
-/// c sqrt(pi Dp); returns (K_I, particle used, sigma_1).
-pub fn stress_intensity(front: &CrackFront, fields: &SolidFields, dp: f64) -> (f64, usize, f64) {
+/// Stress intensity factor of a crack read off its front particle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sif {
+    /// K_I = c sigma_1 sqrt(pi Dp) (paper Eq. 6 for RB, Eq. 5 for RP) \[Pa m^0.5\].
+    pub k_i: f64,
+    /// The front particle with the largest sigma_1.
+    pub particle: usize,
+    /// Its maximum principal stress \[Pa\].
+    pub sigma1: f64,
+    /// Its normal stress across the crack line, n.sigma.n with n normal to the
+    /// crack \[Pa\] (the opening stress that Eq. 4 describes).
+    pub sigma_n: f64,
+    /// c sigma_n sqrt(pi Dp): the same estimate from the opening stress. At
+    /// theta = 45 deg LEFM gives sigma_1 / sigma_n = 1.0215, so for RB cracks this
+    /// is the variant without that bias (reported beside K_I, not used by it).
+    pub k_i_sigma_n: f64,
+}
+
+/// K_I of a crack from the front particle with the largest sigma_1.
+pub fn stress_intensity(front: &CrackFront, fields: &SolidFields, dp: f64) -> Sif {
     let (i, s1) = front
         .particles
         .iter()
         .map(|&i| (i, fields.sigma1(i)))
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .expect("a crack front has at least one particle");
-    (front.crack.method.sif_factor() * s1 * (std::f64::consts::PI * dp).sqrt(), i, s1)
+    let n = [-front.crack.dir[1], front.crack.dir[0]];
+    let st = fields.stress[i];
+    let sigma_n = n[0] * n[0] * st[0] + n[1] * n[1] * st[1] + 2.0 * n[0] * n[1] * st[2];
+    let c = front.crack.method.sif_factor() * (std::f64::consts::PI * dp).sqrt();
+    Sif {
+        k_i: c * s1,
+        particle: i,
+        sigma1: s1,
+        sigma_n,
+        k_i_sigma_n: c * sigma_n,
+    }
 }
 
 /// Tada's edge-crack geometry factor F(a/W) (paper Eq. 22).

@@ -11,7 +11,7 @@ fn k_i(dir: &Path) -> f64 {
     let case = lpmsph::case::read_case(&dir.join("case.xml"), &[]).unwrap();
     let (p, s) = last_state(dir);
     let fronts = crack_fronts(&case, &p);
-    stress_intensity(&fronts[0], &s.fields, p.dp).0
+    stress_intensity(&fronts[0], &s.fields, p.dp).k_i
 }
 
 fn converged(dir: &Path) {

@@ -545,7 +545,7 @@ fn sif_of_case_a_rb_at_dp_0_1_mm() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next(),
-        Some("time [s],crack,method,particle,x [m],z [m],sigma1 [Pa],K_I [Pa m^0.5]")
+        Some("time [s],crack,method,particle,x [m],z [m],sigma1 [Pa],K_I [Pa m^0.5],sigma_n [Pa],K_I_sigma_n [Pa m^0.5]")
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let (_, snaps) = state(&d);

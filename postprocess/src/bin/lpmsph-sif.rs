@@ -37,7 +37,8 @@ fn run(a: &Args) -> Result<(), String> {
         ));
     }
     let out = a.out.clone().unwrap_or_else(|| a.rundir.join("SIF.csv"));
-    let mut csv = String::from("time [s],crack,method,particle,x [m],z [m],sigma1 [Pa],K_I [Pa m^0.5]\n");
+    let mut csv =
+        String::from("time [s],crack,method,particle,x [m],z [m],sigma1 [Pa],K_I [Pa m^0.5],sigma_n [Pa],K_I_sigma_n [Pa m^0.5]\n");
     let snaps: Vec<_> = if a.last {
         run.snapshots.last().cloned().into_iter().collect()
     } else {
@@ -48,24 +49,27 @@ fn run(a: &Args) -> Result<(), String> {
         let s = read_snapshot(&run, path)?;
         last.clear();
         for f in &fronts {
-            let (k, i, s1) = stress_intensity(f, &s.fields, run.particles.dp);
+            let r = stress_intensity(f, &s.fields, run.particles.dp);
+            let (k, i, s1) = (r.k_i, r.particle, r.sigma1);
             let q = run.particles.pos[i];
             csv.push_str(&format!(
-                "{:.9e},{},{},{i},{:.9e},{:.9e},{s1:.9e},{k:.9e}\n",
+                "{:.9e},{},{},{i},{:.9e},{:.9e},{s1:.9e},{k:.9e},{:.9e},{:.9e}\n",
                 s.time,
                 f.crack.name,
                 f.crack.method.name(),
                 q[0],
-                q[1]
+                q[1],
+                r.sigma_n,
+                r.k_i_sigma_n
             ));
-            last.push((f.crack.name.clone(), s.time, k));
+            last.push((f.crack.name.clone(), s.time, k, r.k_i_sigma_n));
         }
     }
     std::fs::File::create(&out)
         .and_then(|mut f| f.write_all(csv.as_bytes()))
         .map_err(|e| format!("{}: {e}", out.display()))?;
-    for (name, t, k) in last {
-        lpmsph::say!("crack {name}: K_I = {k:.6e} Pa m^0.5 at t = {t:.6e} s");
+    for (name, t, k, kn) in last {
+        lpmsph::say!("crack {name}: K_I = {k:.6e} Pa m^0.5 at t = {t:.6e} s (from sigma_n instead of sigma_1: {kn:.6e})");
     }
     lpmsph::say!("wrote {}", out.display());
     Ok(())
