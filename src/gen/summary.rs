@@ -76,45 +76,14 @@ pub fn removed_bonds(p: &SolidParticles) -> Vec<(usize, usize)> {
     out
 }
 
-/// Writes the removed bonds as line cells to a legacy-free `.vtu` (ParaView
+/// Writes the removed bonds as line cells to a `.vtu` (ParaView
 /// shows the crack as the set of cut bonds).
 pub fn write_removed_bonds_vtu(path: &Path, p: &SolidParticles, bonds: &[(usize, usize)]) -> Result<(), String> {
-    use vtkio::model::*;
-    let pts: Vec<f32> = bonds
+    let pts: Vec<[f64; 3]> = bonds
         .iter()
-        .flat_map(|&(i, j)| {
-            [
-                p.pos[i][0] as f32,
-                0.0,
-                p.pos[i][1] as f32,
-                p.pos[j][0] as f32,
-                0.0,
-                p.pos[j][1] as f32,
-            ]
-        })
+        .flat_map(|&(i, j)| [[p.pos[i][0], 0.0, p.pos[i][1]], [p.pos[j][0], 0.0, p.pos[j][1]]])
         .collect();
-    let n = bonds.len() as u64;
-    let vtk = Vtk {
-        version: Version::new_xml(1, 0),
-        title: String::new(),
-        byte_order: ByteOrder::LittleEndian,
-        file_path: None,
-        data: DataSet::inline(UnstructuredGridPiece {
-            points: pts.into(),
-            cells: Cells {
-                cell_verts: VertexNumbers::XML {
-                    connectivity: (0..2 * n).collect(),
-                    offsets: (1..=n).map(|k| 2 * k).collect(),
-                },
-                types: vec![CellType::Line; bonds.len()],
-            },
-            data: Attributes::new(),
-        }),
-    };
-    let file = vtk
-        .try_into_xml_format(vtkio::xml::Compressor::ZLib, 5)
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    file.export(path).map_err(|e| format!("{}: cannot write: {e}", path.display()))
+    crate::io::vtk::write_segments(path, &pts)
 }
 
 /// Sanity check of an output directory name given by the user.

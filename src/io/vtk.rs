@@ -28,9 +28,35 @@ impl Field {
     }
 }
 
-/// Writes particles at `points` with `fields` to a zlib-compressed `.vtu`.
+/// Writes particles at `points` with `fields` to a zlib-compressed `.vtu`
+/// (each particle a vertex cell).
 pub fn write_vtu(path: &Path, points: &[[f64; 3]], fields: Vec<Field>) -> Result<(), String> {
-    let n = points.len();
+    let n = points.len() as u64;
+    write_cells(path, points, (0..n).collect(), (1..=n).collect(), CellType::Vertex, fields)
+}
+
+/// Writes polylines of two points each (`points[2k]`-`points[2k+1]`) to a `.vtu`.
+pub fn write_segments(path: &Path, points: &[[f64; 3]]) -> Result<(), String> {
+    let n = points.len() as u64 / 2;
+    write_cells(
+        path,
+        points,
+        (0..2 * n).collect(),
+        (1..=n).map(|k| 2 * k).collect(),
+        CellType::Line,
+        Vec::new(),
+    )
+}
+
+/// Writes an unstructured grid of cells of one type, atomically.
+fn write_cells(
+    path: &Path,
+    points: &[[f64; 3]],
+    connectivity: Vec<u64>,
+    offsets: Vec<u64>,
+    cell: CellType,
+    fields: Vec<Field>,
+) -> Result<(), String> {
     let pts: Vec<f32> = points.iter().flat_map(|p| p.map(|x| x as f32)).collect();
     let point_data = fields
         .into_iter()
@@ -47,6 +73,7 @@ pub fn write_vtu(path: &Path, points: &[[f64; 3]], fields: Vec<Field>) -> Result
             })
         })
         .collect();
+    let cells = offsets.len();
     let vtk = Vtk {
         version: Version::new_xml(1, 0),
         title: String::new(),
@@ -55,11 +82,8 @@ pub fn write_vtu(path: &Path, points: &[[f64; 3]], fields: Vec<Field>) -> Result
         data: DataSet::inline(UnstructuredGridPiece {
             points: pts.into(),
             cells: Cells {
-                cell_verts: VertexNumbers::XML {
-                    connectivity: (0..n as u64).collect(),
-                    offsets: (1..=n as u64).collect(),
-                },
-                types: vec![CellType::Vertex; n],
+                cell_verts: VertexNumbers::XML { connectivity, offsets },
+                types: vec![cell; cells],
             },
             data: Attributes {
                 point: point_data,
@@ -71,8 +95,13 @@ pub fn write_vtu(path: &Path, points: &[[f64; 3]], fields: Vec<Field>) -> Result
         .try_into_xml_format(Compressor::ZLib, 5)
         .map_err(|e| format!("{}: VTK encoding failed: {e}", path.display()))?;
     let tmp = path.with_extension("vtu.tmp");
-    file.export(&tmp)
-        .map_err(|e| format!("{}: cannot write VTK file: {e}", path.display()))?;
+    let done = file
+        .export(&tmp)
+        .map_err(|e| format!("{}: cannot write VTK file: {e}", path.display()));
+    if let Err(e) = done {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
     std::fs::rename(&tmp, path).map_err(|e| format!("{}: cannot write VTK file: {e}", path.display()))
 }
 
