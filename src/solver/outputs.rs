@@ -92,7 +92,9 @@ impl RunWriter {
         let idx = self.outputs;
         let name = format!("Part_{idx:04}");
         let vtu = format!("vtk/{name}.vtu");
+        let t0 = std::time::Instant::now();
         vtk::write_vtu(&self.dir.join(&vtu), &current_points(p, &fields.u), vtk_fields(p, &fields))?;
+        log::debug!("{vtu}: written in {:.3} s", t0.elapsed().as_secs_f64());
         let snap = Snapshot {
             index: idx,
             time,

@@ -254,7 +254,9 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
             if let Some(i) = solid.first_non_finite() {
                 return Err(diagnose_non_finite(case, p, i, t, step, &writer));
             }
+            let t_fields = Instant::now();
             let (fields, energies) = solid.fields();
+            log::debug!("fields computed in {:.3} s", t_fields.elapsed().as_secs_f64());
             writer.output(
                 p,
                 fields,
