@@ -72,6 +72,7 @@ fn uniaxial_plane_strain_nu_0_2_negative_t() {
         density: 1000.0,
         plane: PlaneModel::PlaneStrain,
         thickness: 1.0,
+        failure: None,
     };
     assert!(m.lattice_constants(2.5e-3).t < 0.0);
     check_uniaxial("plane_strain", 0.2);
@@ -97,6 +98,7 @@ fn p_wave_travels_at_c_l() {
         density: 7800.0,
         plane: PlaneModel::PlaneStrain,
         thickness: 1.0,
+        failure: None,
     };
     let c_l = m.c_longitudinal();
     // After the front has passed, u(t) = v0 (t - x / c - tau / 2): the time

@@ -4,7 +4,7 @@
 
 use super::{Energies, ForceInput, ForceReductions, IntegrateInput, SolidBackend, SolidFields};
 use crate::case::Case;
-use crate::model::lattice::{NO_NEIGHBOUR, SLOTS, SLOT_LAYER};
+use crate::model::lattice::{opposite, NO_NEIGHBOUR, SLOTS, SLOT_LAYER};
 use crate::model::particles::SolidParticles;
 use crate::model::real::Real;
 use crate::solver::boundary::BoundarySetup;
@@ -49,6 +49,10 @@ pub struct CpuSolid<R: Real> {
     uniform_k: bool,
     load_group: Vec<u16>,
     constraint_group: Vec<u16>,
+    /// sigma_1 at which each particle fails (empty without fracture).
+    threshold: Vec<R>,
+    /// Particles the last force stage found above their threshold.
+    pending_failures: Vec<usize>,
     threads: usize,
 }
 
@@ -85,6 +89,17 @@ impl<R: Real> CpuSolid<R> {
             ts: vec![[R::ZERO; 2]; n],
             dl: vec![[R::ZERO; SLOTS]; n],
             uniform_k: p.material.iter().all(|&m| m == p.material[0]),
+            threshold: if case.materials.iter().any(|m| m.failure.is_some()) {
+                (0..n)
+                    .map(|i| {
+                        let f = case.materials[p.material[i] as usize].failure;
+                        R::from_f64(f.map(|f| f.threshold(p.dp)).unwrap_or(f64::INFINITY))
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            },
+            pending_failures: Vec::new(),
             load_group: bc.load_group.clone(),
             constraint_group: bc.constraint_group.clone(),
             threads,
@@ -125,14 +140,17 @@ impl<R: Real> CpuSolid<R> {
         (s, dl)
     }
 
-    /// Internal force on particle `i` from the current sums and elongations.
+    /// Internal force on particle `i` from the current sums and elongations,
+    /// and with `STRESS` the bond sums of its virial stress (unscaled:
+    /// sigma = -sums / (2 V)).
     #[inline(always)]
-    fn force_of(&self, i: usize) -> [R; 2] {
+    fn force_of<const STRESS: bool>(&self, i: usize) -> ([R; 2], [R; 3]) {
         let ui = self.u[i];
         let m = self.intact[i];
         let (ki, tsi) = (self.k[i], self.ts[i]);
         let dli = &self.dl[i];
         let mut f = [R::ZERO; 2];
+        let mut st = [R::ZERO; 3];
         for slot in 0..SLOTS {
             let j = self.nbr[i][slot] as usize;
             let l = SLOT_LAYER[slot];
@@ -152,8 +170,13 @@ impl<R: Real> CpuSolid<R> {
             let fs = bond_force(on, k, b.dl, tsi[l], self.ts[j][l]) / b.len;
             f[0] += fs * b.r[0];
             f[1] += fs * b.r[1];
+            if STRESS {
+                st[0] += fs * b.r[0] * b.r[0];
+                st[1] += fs * b.r[1] * b.r[1];
+                st[2] += fs * b.r[0] * b.r[1];
+            }
         }
-        f
+        (f, st)
     }
 
     /// Stress (sxx, szz, sxz) and strain energy share of particle `i`.
@@ -225,16 +248,33 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
 
     fn bond_force(&mut self, input: &ForceInput) -> ForceReductions {
         let mut acc = std::mem::take(&mut self.acc);
+        let fracture = !self.threshold.is_empty();
         let this = &*self;
         let loads: Vec<[R; 2]> = input.loads.iter().map(|f| r2(*f)).collect();
         let g: [R; 2] = r2(input.gravity);
         let c = R::from_f64(input.damping);
-        let red = acc
+        let (red, failed) = acc
             .par_iter_mut()
             .with_min_len(MIN_LEN)
             .enumerate()
             .map(|(i, a)| {
-                let f = this.force_of(i);
+                let mut failed = Vec::new();
+                let f = if fracture {
+                    let (f, st) = this.force_of::<true>(i);
+                    // sigma_1 of sigma = -st / (2 V), compared with the threshold.
+                    let w = -this.inv_2v[i];
+                    let (sxx, szz, sxz) = (w * st[0], w * st[1], w * st[2]);
+                    let half = R::from_f64(0.5);
+                    let c = half * (sxx + szz);
+                    let d = half * (sxx - szz);
+                    let s1 = c + (d * d + sxz * sxz).sqrt();
+                    if s1 > this.threshold[i] && this.intact[i] != 0 {
+                        failed.push(i);
+                    }
+                    f
+                } else {
+                    this.force_of::<false>(i).0
+                };
                 let fext = if this.load_group.is_empty() {
                     [R::ZERO; 2]
                 } else {
@@ -244,7 +284,7 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
                 let vi = this.v[i];
                 *a = [(f[0] + fext[0]) * im + g[0] - c * vi[0], (f[1] + fext[1]) * im + g[1] - c * vi[1]];
                 if !input.reductions {
-                    return ForceReductions::default();
+                    return (ForceReductions::default(), failed);
                 }
                 let mask = if this.constraint_group.is_empty() {
                     0
@@ -265,16 +305,50 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
                         r.reference2 += fe * fe;
                     }
                 }
-                r
+                (r, failed)
             })
-            .reduce(ForceReductions::default, |a, b| ForceReductions {
-                u_dot_f: a.u_dot_f + b.u_dot_f,
-                m_u2: a.m_u2 + b.m_u2,
-                residual2: a.residual2 + b.residual2,
-                reference2: a.reference2 + b.reference2,
-            });
+            .reduce(
+                || (ForceReductions::default(), Vec::new()),
+                |(a, mut fa), (b, fb)| {
+                    fa.extend(fb);
+                    let r = ForceReductions {
+                        u_dot_f: a.u_dot_f + b.u_dot_f,
+                        m_u2: a.m_u2 + b.m_u2,
+                        residual2: a.residual2 + b.residual2,
+                        reference2: a.reference2 + b.reference2,
+                    };
+                    (r, fa)
+                },
+            );
         self.acc = acc;
+        self.pending_failures = failed;
         red
+    }
+
+    fn fracture(&mut self) -> Vec<usize> {
+        let mut failed = std::mem::take(&mut self.pending_failures);
+        failed.sort_unstable();
+        for &i in &failed {
+            // Break every bond of i, irreversibly, in both particles' masks.
+            let m = self.intact[i];
+            for s in 0..SLOTS {
+                if (m >> s) & 1 == 1 {
+                    let j = self.nbr[i][s] as usize;
+                    self.intact[j] &= !(1u32 << opposite(s));
+                }
+            }
+            self.intact[i] = 0;
+        }
+        failed
+    }
+
+    fn internal_forces(&mut self, idx: &[usize]) -> Vec<[f64; 2]> {
+        idx.iter()
+            .map(|&i| {
+                let f = self.force_of::<false>(i).0;
+                [f[0].to_f64(), f[1].to_f64()]
+            })
+            .collect()
     }
 
     fn integrate(&mut self, input: &IntegrateInput) {

@@ -85,6 +85,11 @@ pub trait SolidBackend {
     fn bond_sums(&mut self);
     /// Stage 2: forces -> accelerations; returns sums when asked.
     fn bond_force(&mut self, input: &ForceInput) -> ForceReductions;
+    /// Fracture stage: breaks every bond of the particles the last force stage
+    /// found above their failure threshold; returns those particles.
+    fn fracture(&mut self) -> Vec<usize>;
+    /// Internal (bond) forces on some particles from the current state \[N\].
+    fn internal_forces(&mut self, idx: &[usize]) -> Vec<[f64; 2]>;
     /// Stage 3: kick, constraints, drift.
     fn integrate(&mut self, input: &IntegrateInput);
     /// Stress of every particle and energies (needs fresh bond sums).

@@ -4,7 +4,7 @@
 use super::error::CaseError;
 use super::model::*;
 use super::xml::{self, Element};
-use crate::model::material::{Material, PlaneModel};
+use crate::model::material::{Failure, Material, PlaneModel};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -337,7 +337,22 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     cx.check(mats_el, &[], &["material"])?;
     let mut materials: Vec<Material> = Vec::new();
     for m in &mats_el.children {
-        cx.check(m, &["name", "E", "nu", "rho", "model", "thickness"], &[])?;
+        cx.check(
+            m,
+            &[
+                "name",
+                "E",
+                "nu",
+                "rho",
+                "model",
+                "thickness",
+                "sigma_uts",
+                "K_IC",
+                "criterion",
+                "sif_factor",
+            ],
+            &[],
+        )?;
         let name = cx.req_str(m, "name")?.to_string();
         if materials.iter().any(|x| x.name == name) {
             return Err(cx.err(m, format!("material '{name}' defined twice")));
@@ -356,6 +371,7 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             None => 1.0,
             Some(_) => cx.positive(m, "thickness")?,
         };
+        let failure = parse_failure(&cx, m)?;
         materials.push(Material {
             name,
             young,
@@ -363,6 +379,7 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             density,
             plane,
             thickness,
+            failure,
         });
     }
     if materials.is_empty() {
@@ -655,6 +672,52 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         resolved,
     };
     Ok((case, root))
+}
+
+/// Failure attributes of a `<material>`: `sigma_uts` enables fracture;
+/// `criterion` is `sif` (needs `K_IC`; the default when `K_IC` is given) or
+/// `rankine` (sigma_UTS alone); `sif_factor` defaults to paper Eq. 6.
+fn parse_failure(cx: &Ctx, m: &Element) -> R<Option<Failure>> {
+    let uts = match cx.attr(m, "sigma_uts") {
+        None => None,
+        Some(_) => Some(cx.positive(m, "sigma_uts")?),
+    };
+    let k_ic = match cx.attr(m, "K_IC") {
+        None => None,
+        Some(_) => Some(cx.positive(m, "K_IC")?),
+    };
+    let factor = match cx.attr(m, "sif_factor") {
+        None => CrackMethod::RemoveBonds.sif_factor(),
+        Some(_) => cx.positive(m, "sif_factor")?,
+    };
+    let criterion = cx.attr(m, "criterion").map(str::trim);
+    let Some(sigma_uts) = uts else {
+        if k_ic.is_some() || criterion.is_some() || cx.attr(m, "sif_factor").is_some() {
+            return Err(cx.err(
+                m,
+                "fracture attributes without sigma_uts: give sigma_uts (Pa) to make the material breakable".into(),
+            ));
+        }
+        return Ok(None);
+    };
+    let k_ic = match (criterion, k_ic) {
+        (None, k) => k,
+        (Some("sif"), Some(k)) => Some(k),
+        (Some("sif"), None) => return Err(cx.err(m, "criterion = 'sif' needs K_IC (Pa m^0.5)".into())),
+        (Some("rankine"), None) => None,
+        (Some("rankine"), Some(_)) => {
+            return Err(cx.err(
+                m,
+                "criterion = 'rankine' uses sigma_uts alone: remove K_IC or use criterion = 'sif'".into(),
+            ))
+        }
+        (Some(c), _) => return Err(cx.err(m, format!("criterion = '{c}': expected sif or rankine"))),
+    };
+    Ok(Some(Failure {
+        sigma_uts,
+        k_ic,
+        sif_factor: factor,
+    }))
 }
 
 fn parse_selection(cx: &Ctx, b: &Element) -> R<Selection> {

@@ -51,6 +51,33 @@ pub struct Material {
     pub plane: PlaneModel,
     /// Out-of-plane thickness t \[m\].
     pub thickness: f64,
+    /// Brittle failure parameters; None = the material never breaks.
+    pub failure: Option<Failure>,
+}
+
+/// Brittle failure of a material (paper 2.1.1): a particle fails when its
+/// sigma_1 exceeds sigma_UTS (onset, Rankine) and, with the SIF criterion, its
+/// K_I = c sigma_1 sqrt(pi Dp) exceeds K_IC as well; a failed particle breaks
+/// all its bonds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Failure {
+    /// Ultimate tensile strength sigma_UTS \[Pa\].
+    pub sigma_uts: f64,
+    /// Fracture toughness K_IC \[Pa m^0.5\]; None = Rankine criterion only.
+    pub k_ic: Option<f64>,
+    /// Geometry factor c of K_I = c sigma_1 sqrt(pi Dp) (paper Eq. 6: 0.951).
+    pub sif_factor: f64,
+}
+
+impl Failure {
+    /// The sigma_1 above which a particle fails at lattice spacing `dp`:
+    /// max(sigma_UTS, K_IC / (c sqrt(pi Dp))) with the SIF criterion.
+    pub fn threshold(&self, dp: f64) -> f64 {
+        match self.k_ic {
+            Some(k) => self.sigma_uts.max(k / (self.sif_factor * (std::f64::consts::PI * dp).sqrt())),
+            None => self.sigma_uts,
+        }
+    }
 }
 
 /// LPM constants of one material on a square lattice of spacing `dp`.
@@ -152,6 +179,7 @@ mod tests {
             density: 7800.0,
             plane,
             thickness: 1.0,
+            failure: None,
         }
     }
 
@@ -181,6 +209,7 @@ mod tests {
             density: 8000.0,
             plane: PlaneModel::PlaneStrain,
             thickness: 1.0,
+            failure: None,
         };
         assert!((m.c_longitudinal() - 5944.5).abs() < 0.5);
         assert!((m.c_shear() - 3177.0).abs() < 1.0);

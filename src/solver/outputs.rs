@@ -2,6 +2,7 @@
 //! `Part.pvd`, `Run.csv` and `Probe_<name>.csv`.
 
 use crate::backend::{Energies, SolidFields};
+use crate::case::Face;
 use crate::io::snapshot::{self, Snapshot};
 use crate::io::vtk::{self, Field};
 use crate::model::particles::{damage_of, SolidParticles};
@@ -55,7 +56,9 @@ impl RunWriter {
         }
         for old in std::fs::read_dir(dir)?.flatten() {
             let name = old.file_name().to_string_lossy().into_owned();
-            if name.starts_with("Probe_") && name.ends_with(".csv") || name == "Run.summary" {
+            if name.starts_with("Probe_") && name.ends_with(".csv")
+                || ["Run.summary", "Reactions.csv", "Fracture.csv"].contains(&name.as_str())
+            {
                 std::fs::remove_file(old.path())?;
             }
         }
@@ -161,5 +164,91 @@ impl ProbeWriter {
             f.flush().map_err(|e| format!("probe CSV: {e}"))?;
         }
         Ok(())
+    }
+}
+
+/// `Reactions.csv`: the force each kinematic boundary condition applies to the
+/// body (-sum of the bond forces on its particles) and, for a face, the mean
+/// normal traction (force . outward normal / face area; tension positive).
+pub struct ReactionWriter {
+    file: BufWriter<File>,
+    info: Vec<(String, Option<Face>, f64)>,
+}
+
+impl ReactionWriter {
+    /// Creates the file; `info` = (BC name, face, face area \[m^2\]) per BC.
+    pub fn new(dir: &Path, info: Vec<(String, Option<Face>, f64)>) -> std::io::Result<Self> {
+        let mut file = BufWriter::new(File::create(dir.join("Reactions.csv"))?);
+        let mut head = String::from("time [s]");
+        for (name, _, _) in &info {
+            head.push_str(&format!(",{name} Fx [N],{name} Fz [N],{name} sigma_n [Pa]"));
+        }
+        writeln!(file, "{head}")?;
+        Ok(Self { file, info })
+    }
+
+    /// Appends one row: the support force of each BC.
+    pub fn write(&mut self, time: f64, forces: &[[f64; 2]]) -> Result<(), String> {
+        let mut row = format!("{time:.9e}");
+        for ((_, face, area), f) in self.info.iter().zip(forces) {
+            let n = match face {
+                Some(Face::XMin) => Some([-1.0, 0.0]),
+                Some(Face::XMax) => Some([1.0, 0.0]),
+                Some(Face::ZMin) => Some([0.0, -1.0]),
+                Some(Face::ZMax) => Some([0.0, 1.0]),
+                None => None,
+            };
+            let sn = n.map(|n| format!("{:.9e}", (f[0] * n[0] + f[1] * n[1]) / area)).unwrap_or_default();
+            row.push_str(&format!(",{:.9e},{:.9e},{sn}", f[0], f[1]));
+        }
+        writeln!(self.file, "{row}").map_err(|e| format!("Reactions.csv: {e}"))
+    }
+
+    /// Flushes the file.
+    pub fn flush(&mut self) -> Result<(), String> {
+        self.file.flush().map_err(|e| format!("Reactions.csv: {e}"))
+    }
+}
+
+/// `Fracture.csv`: one row per step in which particles failed.
+pub struct FractureWriter {
+    file: Option<BufWriter<File>>,
+}
+
+impl FractureWriter {
+    /// Creates the file when the case has a fracture stage.
+    pub fn new(dir: &Path, enabled: bool) -> std::io::Result<Self> {
+        let path = dir.join("Fracture.csv");
+        if !enabled {
+            let _ = std::fs::remove_file(&path);
+            return Ok(Self { file: None });
+        }
+        let mut f = BufWriter::new(File::create(path)?);
+        writeln!(f, "time [s],step,failed_now,failed_total,first_particle,x [m],z [m]")?;
+        Ok(Self { file: Some(f) })
+    }
+
+    /// Records the particles that failed at this step.
+    pub fn write(&mut self, time: f64, step: u64, failed: &[usize], total: usize, p: &SolidParticles) -> Result<(), String> {
+        if let Some(f) = self.file.as_mut() {
+            let i = failed[0];
+            writeln!(
+                f,
+                "{time:.9e},{step},{},{total},{i},{:.9e},{:.9e}",
+                failed.len(),
+                p.pos[i][0],
+                p.pos[i][1]
+            )
+            .map_err(|e| format!("Fracture.csv: {e}"))?;
+        }
+        Ok(())
+    }
+
+    /// Flushes the file.
+    pub fn flush(&mut self) -> Result<(), String> {
+        match self.file.as_mut() {
+            Some(f) => f.flush().map_err(|e| format!("Fracture.csv: {e}")),
+            None => Ok(()),
+        }
     }
 }

@@ -1,7 +1,7 @@
 //! The solver's time loop.
 
 use super::boundary::BoundarySetup;
-use super::outputs::{ProbeWriter, RunWriter};
+use super::outputs::{FractureWriter, ProbeWriter, ReactionWriter, RunWriter};
 use crate::backend::cpu::CpuSolid;
 use crate::backend::{ForceInput, IntegrateInput, SolidBackend};
 use crate::case::Case;
@@ -168,6 +168,34 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
             )[0]
         })
         .collect();
+    // Reactions of the kinematic boundary conditions (velocity, fixed).
+    let reaction_bcs: Vec<usize> = case
+        .boundaries
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.kind.constrained() != [false, false])
+        .map(|(i, _)| i)
+        .collect();
+    let mut reactions = if reaction_bcs.is_empty() {
+        None
+    } else {
+        let info: Vec<_> = reaction_bcs
+            .iter()
+            .map(|&b| {
+                let m = &bc.members[b];
+                let t = case.materials[p.material[m[0]] as usize].thickness;
+                (
+                    case.boundaries[b].name.clone(),
+                    case.boundaries[b].selection.face,
+                    m.len() as f64 * case.dp * t,
+                )
+            })
+            .collect();
+        Some(ReactionWriter::new(&opts.out_dir, info).map_err(|e| format!("{}: {e}", opts.out_dir.display()))?)
+    };
+    let mut fracture_log =
+        FractureWriter::new(&opts.out_dir, plan.has(Stage::Fracture)).map_err(|e| format!("{}: {e}", opts.out_dir.display()))?;
+    let (mut total_failed, mut first_failure) = (0usize, None::<(f64, u64, usize)>);
     let mut probes = match &case.probes {
         Some(pr) => {
             let info: Vec<_> = pr
@@ -241,11 +269,25 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
     loop {
         let finished = t >= case.exec.time_max - eps || converged.is_some();
         let output_due = step == 0 || t >= next_out - eps || finished;
-        if plan.has(Stage::Probes) && (probe_interval == 0.0 || t >= next_probe - eps) {
+        let probe_due = plan.has(Stage::Probes) && (probe_interval == 0.0 || t >= next_probe - eps);
+        if probe_due {
             let samples = solid.sample(&probe_idx);
             probes.as_mut().expect("probes exist").write(t, &samples)?;
             while next_probe <= t + eps && probe_interval > 0.0 {
                 next_probe += probe_interval;
+            }
+        }
+        if let Some(rw) = reactions.as_mut() {
+            if probe_due || output_due {
+                let rows: Vec<[f64; 2]> = reaction_bcs
+                    .iter()
+                    .map(|&b| {
+                        let f = solid.internal_forces(&bc.members[b]);
+                        // The support holds the particles against the body: -sum F_int.
+                        f.iter().fold([0.0, 0.0], |a, x| [a[0] - x[0], a[1] - x[1]])
+                    })
+                    .collect();
+                rw.write(t, &rows)?;
             }
         }
         if output_due {
@@ -297,6 +339,23 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
             .as_ref()
             .is_some_and(|r| r.coefficient.is_none() || step % r.check_every as u64 == 0);
         let red = solid.bond_force(&force_input(t, damping, want));
+        if plan.has(Stage::Fracture) {
+            let failed = solid.fracture();
+            if !failed.is_empty() {
+                total_failed += failed.len();
+                let i = failed[0];
+                if first_failure.is_none() {
+                    first_failure = Some((t, step, i));
+                    log::info!(
+                        "first fracture at t = {t:.6e} s (step {step}): particle {i} (mk {}) at x = {:.5e}, z = {:.5e} m",
+                        p.mk[i],
+                        p.pos[i][0],
+                        p.pos[i][1]
+                    );
+                }
+                fracture_log.write(t, step, &failed, total_failed, p)?;
+            }
+        }
         if let Some(r) = &relax {
             if want {
                 if r.coefficient.is_none() && red.m_u2 > 0.0 {
@@ -368,6 +427,10 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
     if let Some(pw) = probes.as_mut() {
         pw.flush()?;
     }
+    if let Some(rw) = reactions.as_mut() {
+        rw.flush()?;
+    }
+    fracture_log.flush()?;
     let wall = start.elapsed().as_secs_f64();
     if let (Some(r), None) = (&relax, converged) {
         if r.stop {
@@ -390,7 +453,7 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
         residual,
     };
     let text = format!(
-        "status completed\ncase {}\nbackend {}\nparticles {}\nparticle_bonds {}\nsteps {}\ntime {:e}\ndt {:e}\nwall_s {:.3}\nbond_updates_per_s {:.4e}\nrelaxation {}\nresidual {:e}\n",
+        "status completed\ncase {}\nbackend {}\nparticles {}\nparticle_bonds {}\nsteps {}\ntime {:e}\ndt {:e}\nwall_s {:.3}\nbond_updates_per_s {:.4e}\nrelaxation {}\nresidual {:e}\nfailed_particles {}\nfirst_fracture {}\n",
         case.name,
         solid.describe(),
         p.len(),
@@ -405,7 +468,12 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
             (Some(_), Some((s, r))) => format!("converged at step {s} with residual {r:e}"),
             (Some(_), None) => "not converged".to_string(),
         },
-        residual
+        residual,
+        total_failed,
+        match first_failure {
+            Some((t, s, i)) => format!("t {t:e} step {s} particle {i}"),
+            None => "none".to_string(),
+        }
     );
     crate::io::write_atomic(&opts.out_dir.join("Run.summary"), text.as_bytes()).map_err(|e| format!("Run.summary: {e}"))?;
     log::info!(

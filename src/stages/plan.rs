@@ -16,6 +16,9 @@ pub enum Stage {
     Gravity,
     /// Mass-proportional damping of dynamic relaxation, with its convergence check.
     Relaxation,
+    /// Brittle failure: sigma_1 (and K_I) of every particle against its
+    /// material's threshold each step; failed particles lose all their bonds.
+    Fracture,
     /// Velocity Verlet update of v and u.
     Integrate,
     /// Imposed velocities and fixed components.
@@ -35,6 +38,7 @@ impl Stage {
             Stage::ExternalLoads => "external_loads",
             Stage::Gravity => "gravity",
             Stage::Relaxation => "relaxation",
+            Stage::Fracture => "fracture",
             Stage::Integrate => "integrate",
             Stage::Constraints => "constraints",
             Stage::Stress => "stress",
@@ -66,6 +70,9 @@ impl StagePlan {
         }
         if case.relaxation.is_some() {
             stages.push(Stage::Relaxation);
+        }
+        if crate::solver::run::used_materials(case).any(|m| m.failure.is_some()) {
+            stages.push(Stage::Fracture);
         }
         stages.push(Stage::Integrate);
         if case.boundaries.iter().any(|b| b.kind.constrained() != [false, false]) {

@@ -1,0 +1,87 @@
+//! Brittle fracture: failure load of case B, irreversible bond breaking, and
+//! an extreme overload that tears the plate without creating energy.
+
+mod common;
+use common::*;
+use std::path::Path;
+
+/// Rows of a CSV with a one-line header.
+fn csv(path: &Path) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect())
+        .collect()
+}
+
+fn summary_value(dir: &Path, key: &str) -> String {
+    let s = std::fs::read_to_string(dir.join("Run.summary")).unwrap();
+    s.lines()
+        .find_map(|l| l.strip_prefix(&format!("{key} ")))
+        .unwrap_or_else(|| panic!("{key} missing in {s}"))
+        .to_string()
+}
+
+const SIGMA_CRIT: f64 = 2.666e6;
+
+#[test]
+fn case_b_fails_near_the_lefm_load_and_bonds_never_heal() {
+    let d = pipeline("xml_cases/B_failure_load/CaseB_Def.xml", "case_b_5e-3", &[], &[]);
+    let first = summary_value(&d, "first_fracture");
+    let t_f: f64 = first.split_whitespace().nth(1).expect("a fracture happened").parse().unwrap();
+    // Far-field stress: normal traction of BC 'right' (column 7 of Reactions.csv), interpolated at t_f.
+    let rows = csv(&d.join("Reactions.csv"));
+    let k = rows.iter().position(|r| r[0] >= t_f).expect("reactions after the first fracture");
+    let (a, b) = (&rows[k - 1], &rows[k]);
+    let s_f = a[6] + (b[6] - a[6]) * (t_f - a[0]) / (b[0] - a[0]);
+    println!(
+        "case B dp = 5 mm: first fracture at t = {:.3} ms, far-field stress {:.4} MPa, error {:+.2} %",
+        t_f * 1e3,
+        s_f / 1e6,
+        100.0 * (s_f / SIGMA_CRIT - 1.0)
+    );
+    assert!((s_f / SIGMA_CRIT - 1.0).abs() < 0.10, "far-field stress at first fracture {s_f}");
+    // Complete failure: every row of the ligament (W - a = 0.22 m = 44 rows) has failed.
+    let failed: usize = summary_value(&d, "failed_particles").parse().unwrap();
+    assert!(failed >= 44, "only {failed} particles failed: the crack did not cross the ligament");
+    // The load drops: after the crack has crossed, the mean far-field stress over
+    // the rest of the run (elastic ringing of the two halves) is near zero.
+    let t_done = csv(&d.join("Fracture.csv")).last().unwrap()[0];
+    let after: Vec<f64> = rows.iter().filter(|r| r[0] > t_done + 5e-4).map(|r| r[6]).collect();
+    let mean = after.iter().sum::<f64>() / after.len() as f64;
+    let before = rows.iter().filter(|r| r[0] < t_f).map(|r| r[6]).fold(f64::MIN, f64::max);
+    println!(
+        "case B: peak {:.3} MPa before failure, mean {:.3} MPa after",
+        before / 1e6,
+        mean / 1e6
+    );
+    assert!(
+        mean.abs() < 0.2 * before,
+        "mean far-field stress after failure {mean} vs peak {before}"
+    );
+    // Irreversibility: a bond broken in one snapshot is broken in every later one.
+    let snaps = lpmsph::io::snapshot::list(&d);
+    let mut prev: Option<Vec<u32>> = None;
+    for s in &snaps {
+        let m = lpmsph::io::snapshot::read(s).unwrap().fields.intact;
+        if let Some(p) = &prev {
+            let healed = m.iter().zip(p).filter(|(now, before)| *now & !*before != 0).count();
+            assert_eq!(healed, 0, "{}: {healed} particles regained a bond", s.display());
+        }
+        prev = Some(m);
+    }
+}
+
+#[test]
+fn overload_tears_without_nan_or_energy_growth() {
+    let d = pipeline("xml_cases/extreme_overload/Overload_Def.xml", "overload", &[], &[]);
+    let failed: usize = summary_value(&d, "failed_particles").parse().unwrap();
+    assert!(failed > 0, "10 x the strength broke nothing");
+    let rows = csv(&d.join("Run.csv"));
+    assert!(rows.iter().all(|r| r[3].is_finite() && r[4].is_finite()), "non-finite energy");
+    // After the 20 us pulse no work is done: kinetic + strain energy must not grow.
+    let after: Vec<f64> = rows.iter().filter(|r| r[0] > 2.5e-5).map(|r| r[3] + r[4]).collect();
+    let (e0, emax) = (after[0], after.iter().cloned().fold(f64::MIN, f64::max));
+    println!("overload: {failed} particles failed, energy after the pulse {e0:.4e} J, max {emax:.4e} J");
+    assert!(emax <= e0 * 1.01, "energy grew from {e0} to {emax} with no work done");
+}
