@@ -33,9 +33,14 @@ struct Args {
     /// Minimum wall time per measurement \[s\].
     #[arg(long, default_value_t = 2.0)]
     seconds: f64,
+    /// Also measure with the fracture stage on (a breakable material whose
+    /// strength is never reached, so the same bonds are updated).
+    #[arg(long)]
+    fracture: bool,
 }
 
-fn plate_case(n: usize) -> String {
+fn plate_case(n: usize, fracture: bool) -> String {
+    let failure = if fracture { r#" sigma_uts="1e12" K_IC="1e12""# } else { "" };
     let nz = ((n as f64 / 2.0).sqrt()).round().max(2.0) as usize;
     let dp = 1e-3;
     let (lx, lz) = (2.0 * nz as f64 * dp, nz as f64 * dp);
@@ -43,7 +48,7 @@ fn plate_case(n: usize) -> String {
         r#"<case name="bench"><casedef>
 <geometry><definition dp="{dp}"><pointmin x="-0.01" y="0" z="-0.01"/><pointmax x="{}" y="0" z="{}"/></definition>
 <commands><mainlist><setmksolid mk="1"/><drawbox><point x="0" y="0" z="0"/><size x="{lx}" y="0" z="{lz}"/></drawbox></mainlist></commands></geometry>
-<materials><material name="steel" E="210e9" nu="0.3" rho="7800" model="plane_strain"/></materials>
+<materials><material name="steel" E="210e9" nu="0.3" rho="7800" model="plane_strain"{failure}/></materials>
 <solids><solid mk="1" material="steel"/></solids>
 <boundaries><traction mk="1" face="xmin" x="-1e7"/><traction mk="1" face="xmax" x="1e7"/></boundaries>
 </casedef><execution><parameters><parameter key="TimeMax" value="1"/><parameter key="TimeOut" value="1"/></parameters></execution></case>"#,
@@ -67,7 +72,7 @@ fn cpu_time() -> f64 {
     }
 }
 
-fn measure<R: Real>(text: &str, threads: usize, seconds: f64) -> (usize, usize, u64, f64, f64) {
+fn measure<R: Real>(text: &str, threads: usize, seconds: f64, fracture: bool) -> (usize, usize, u64, f64, f64) {
     let case = parse_case(text, "bench.xml", Path::new("."), &[]).expect("bench case parses");
     let p = build_particles(&case).expect("bench particles");
     let bc = BoundarySetup::new(&case, &p).expect("bench BCs");
@@ -93,6 +98,9 @@ fn measure<R: Real>(text: &str, threads: usize, seconds: f64) -> (usize, usize, 
             s.integrate(&ii);
             s.bond_sums();
             s.bond_force(&fi);
+            if fracture {
+                s.fracture();
+            }
         };
         for _ in 0..5 {
             step(&mut s);
@@ -114,23 +122,27 @@ fn measure<R: Real>(text: &str, threads: usize, seconds: f64) -> (usize, usize, 
 
 fn main() {
     let a = Args::parse();
-    lpmsph::say!("lpmsph-bench: LPM step (bond_sums + bond_force + integrate), CPU backend");
+    lpmsph::say!("lpmsph-bench: LPM step (bond_sums + bond_force [+ fracture] + integrate), CPU backend");
     lpmsph::say!("| particles | threads | precision | steps | wall [s] | particle-bond updates/s | particle-steps/s | CPU use |");
     lpmsph::say!("|---:|---:|---|---:|---:|---:|---:|---:|");
+    let variants: &[bool] = if a.fracture { &[false, true] } else { &[false] };
     for &n in &a.sizes {
-        let text = plate_case(n);
-        for prec in &a.precisions {
-            for &t in &a.threads {
-                let (np, pb, steps, wall, use_) = match prec.as_str() {
-                    "f64" => measure::<f64>(&text, t, a.seconds),
-                    _ => measure::<f32>(&text, t, a.seconds),
-                };
-                lpmsph::say!(
-                    "| {np} | {t} | {prec} | {steps} | {wall:.2} | {:.3e} | {:.3e} | {:.0} % |",
-                    pb as f64 * steps as f64 / wall,
-                    np as f64 * steps as f64 / wall,
-                    100.0 * use_
-                );
+        for &frac in variants {
+            let text = plate_case(n, frac);
+            for prec in &a.precisions {
+                for &t in &a.threads {
+                    let (np, pb, steps, wall, use_) = match prec.as_str() {
+                        "f64" => measure::<f64>(&text, t, a.seconds, frac),
+                        _ => measure::<f32>(&text, t, a.seconds, frac),
+                    };
+                    lpmsph::say!(
+                        "| {np} | {t} | {prec}{} | {steps} | {wall:.2} | {:.3e} | {:.3e} | {:.0} % |",
+                        if frac { " + fracture" } else { "" },
+                        pb as f64 * steps as f64 / wall,
+                        np as f64 * steps as f64 / wall,
+                        100.0 * use_
+                    );
+                }
             }
         }
     }
