@@ -209,13 +209,6 @@ impl<R: Real> CpuSolid<R> {
         let e_nl = 0.5 * t * (sums[0].to_f64().powi(2) + sums[1].to_f64().powi(2));
         ([s[0] * w, s[1] * w, s[2] * w], e_bond + e_nl)
     }
-
-    fn pool(&self) -> rayon::ThreadPool {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(self.threads)
-            .build()
-            .expect("rayon pool")
-    }
 }
 
 impl<R: Real> SolidBackend for CpuSolid<R> {
@@ -431,12 +424,5 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
             .par_iter()
             .zip(self.v.par_iter())
             .position_first(|(u, v)| !(u[0].is_finite() && u[1].is_finite() && v[0].is_finite() && v[1].is_finite()))
-    }
-}
-
-impl<R: Real> CpuSolid<R> {
-    /// Runs `f` inside this backend's thread pool.
-    pub fn install<T: Send>(&self, f: impl FnOnce() -> T + Send) -> T {
-        self.pool().install(f)
     }
 }
