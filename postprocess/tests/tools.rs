@@ -561,3 +561,42 @@ fn sif_of_case_a_rb_at_dp_0_1_mm() {
     close(k, k_ref, 0.03, "K_I");
     assert!(stdout.contains("crack edge: K_I ="), "{stdout}");
 }
+
+/// Case D at Dp = 0.25 mm through lpmsph-cracktip: initiation, tip speed and
+/// two tips against the bands (validation-cases.md D). Note: the two
+/// tips found here are two parallel cracks 5 Dp apart, not the oblique branches
+/// of the experiment (docs/VALIDATION.md).
+#[test]
+fn case_d_crack_tips_speed_and_branches() {
+    let dir = scratch("case_d_2.5e-4");
+    let case = workspace().join("xml_cases/D_crack_branching/CaseD_Def.xml");
+    pipeline(&case, &dir, &[]);
+    let summary = std::fs::read_to_string(dir.join("Run.summary")).unwrap();
+    let first: f64 = summary
+        .lines()
+        .find_map(|l| l.strip_prefix("first_fracture t "))
+        .and_then(|v| v.split_whitespace().next())
+        .expect("a fracture")
+        .parse()
+        .unwrap();
+    println!("case D: first fracture at {:.2} us", first * 1e6);
+    assert!((first / 11e-6 - 1.0).abs() < 0.2, "initiation at {first} s");
+    run_ok(Path::new(env!("CARGO_BIN_EXE_lpmsph-cracktip")), &[dir.to_str().unwrap()]);
+    let text = std::fs::read_to_string(dir.join("CrackTips.csv")).unwrap();
+    let rows: Vec<Vec<String>> = text.lines().skip(1).map(|l| l.split(',').map(str::to_string).collect()).collect();
+    let num = |r: &Vec<String>, c: usize| r[c].parse::<f64>().unwrap_or(0.0);
+    // Plateau: the largest smoothed speed before branching, and below c_R.
+    let c_r = 2125.2;
+    let vmax = rows.iter().map(|r| num(r, 6)).fold(0.0, f64::max);
+    let t_branch = rows.iter().find(|r| num(r, 2) >= 2.0).map(|r| num(r, 0)).expect("two tips");
+    println!("case D: peak tip speed {vmax:.0} m/s, two tips from {:.1} us", t_branch * 1e6);
+    assert!((1200.0..=1800.0).contains(&vmax) && vmax < c_r, "tip speed {vmax}");
+    assert!((25e-6..=40e-6).contains(&t_branch), "two tips at {t_branch}");
+    // A case without cracks is an error of the tool, in one line.
+    let uni = uniaxial();
+    let o = run(Path::new(env!("CARGO_BIN_EXE_lpmsph-cracktip")), &[uni.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("no <crack>"), "{err}");
+}
