@@ -592,6 +592,30 @@ fn case_d_crack_tips_speed_and_branches() {
     println!("case D: peak tip speed {vmax:.0} m/s, two tips from {:.1} us", t_branch * 1e6);
     assert!((1200.0..=1800.0).contains(&vmax) && vmax < c_r, "tip speed {vmax}");
     assert!((25e-6..=40e-6).contains(&t_branch), "two tips at {t_branch}");
+    // Damage picture at 48 us: a PNG of the plate (2 px per Dp) with cracked (red) pixels.
+    run_ok(
+        Path::new(env!("CARGO_BIN_EXE_lpmsph-damage-png")),
+        &[dir.to_str().unwrap(), "--times", "48e-6"],
+    );
+    let png_path = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .find(|p| p.file_name().unwrap().to_string_lossy().starts_with("Damage_"))
+        .expect("a Damage_NNNN.png");
+    let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png_path).unwrap()));
+    let mut reader = dec.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert!(
+        (info.width as i64 - 321).abs() <= 2 && (info.height as i64 - 801).abs() <= 2,
+        "{} x {}",
+        info.width,
+        info.height
+    );
+    let red = buf.chunks(3).filter(|c| c[0] == 255 && c[1] < 40 && c[2] < 40).count();
+    // Two columns of 2 px for ~0.04 m of crack at 8 px per mm: well over 500 red pixels.
+    assert!(red > 500, "only {red} red pixels");
     // A case without cracks is an error of the tool, in one line.
     let uni = uniaxial();
     let o = run(Path::new(env!("CARGO_BIN_EXE_lpmsph-cracktip")), &[uni.to_str().unwrap()]);
