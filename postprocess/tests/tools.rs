@@ -616,6 +616,18 @@ fn case_d_crack_tips_speed_and_branches() {
     let red = buf.chunks(3).filter(|c| c[0] == 255 && c[1] < 40 && c[2] < 40).count();
     // Two columns of 2 px for ~0.04 m of crack at 8 px per mm: well over 500 red pixels.
     assert!(red > 500, "only {red} red pixels");
+    // Plots: TipSpeed.png and TipDistance.png from CrackTips.csv, SIF.png from SIF.csv.
+    run_ok(Path::new(env!("CARGO_BIN_EXE_lpmsph-sif")), &[dir.to_str().unwrap()]);
+    run_ok(
+        Path::new(env!("CARGO_BIN_EXE_lpmsph-plot")),
+        &[dir.to_str().unwrap(), "--width", "640", "--height", "400"],
+    );
+    for name in ["SIF.png", "TipSpeed.png", "TipDistance.png"] {
+        let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(dir.join(name)).unwrap()));
+        let reader = dec.read_info().unwrap();
+        let info = reader.info();
+        assert_eq!((info.width, info.height), (640, 400), "{name}");
+    }
     // A case without cracks is an error of the tool, in one line.
     let uni = uniaxial();
     let o = run(Path::new(env!("CARGO_BIN_EXE_lpmsph-cracktip")), &[uni.to_str().unwrap()]);
