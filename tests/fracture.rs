@@ -85,3 +85,45 @@ fn overload_tears_without_nan_or_energy_growth() {
     println!("overload: {failed} particles failed, energy after the pulse {e0:.4e} J, max {emax:.4e} J");
     assert!(emax <= e0 * 1.01, "energy grew from {e0} to {emax} with no work done");
 }
+
+#[test]
+fn pin_ball_collision_conserves_momentum_and_keeps_bodies_apart() {
+    let d = pipeline("xml_cases/collision_blocks/Blocks_Def.xml", "blocks", &[], &[]);
+    let (p, _) = last_state(&d);
+    let m = 7800.0 * 1e-6; // rho dp^2 t
+    let snaps = lpmsph::io::snapshot::list(&d);
+    let (mut min_gap, mut p0) = (f64::INFINITY, None::<f64>);
+    let mut v_end = [0.0; 2];
+    for path in &snaps {
+        let s = lpmsph::io::snapshot::read(path).unwrap();
+        let f = &s.fields;
+        let px: f64 = f.v.iter().map(|v| m * v[0]).sum();
+        let p0 = *p0.get_or_insert(px);
+        assert!((px / p0 - 1.0).abs() < 1e-6, "t = {}: momentum {px} vs {p0}", s.time);
+        // Smallest distance between a particle of block 1 and one of block 2.
+        let x: Vec<[f64; 2]> = p.pos.iter().zip(&f.u).map(|(a, u)| [a[0] + u[0], a[1] + u[1]]).collect();
+        let right_of_1 = (0..p.len()).filter(|&i| p.mk[i] == 1).map(|i| x[i][0]).fold(f64::MIN, f64::max);
+        let left_of_2 = (0..p.len()).filter(|&i| p.mk[i] == 2).map(|i| x[i][0]).fold(f64::MAX, f64::min);
+        min_gap = min_gap.min(left_of_2 - right_of_1);
+        for (k, mk) in [1u32, 2].iter().enumerate() {
+            let idx: Vec<usize> = (0..p.len()).filter(|&i| p.mk[i] == *mk).collect();
+            v_end[k] = idx.iter().map(|&i| f.v[i][0]).sum::<f64>() / idx.len() as f64;
+        }
+    }
+    let e: Vec<Vec<f64>> = std::fs::read_to_string(d.join("Run.csv"))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect())
+        .collect();
+    let (e0, emax) = (e[0][3] + e[0][4], e.iter().map(|r| r[3] + r[4]).fold(f64::MIN, f64::max));
+    println!(
+        "blocks: closest approach of the faces {:.3} dp, final mean velocities {:.4} and {:.4} m/s, energy {e0:.4} J -> max {emax:.4} J",
+        min_gap / 1e-3,
+        v_end[0],
+        v_end[1]
+    );
+    assert!(min_gap > 0.5e-3, "the blocks came within {min_gap} m (half a particle)");
+    assert!(v_end[1] > 0.5, "block 2 was not pushed: {v_end:?}");
+    assert!(emax <= 1.001 * e0, "the collision created energy: {e0} -> {emax}");
+}

@@ -53,6 +53,8 @@ pub struct CpuSolid<R: Real> {
     threshold: Vec<R>,
     /// Particles the last force stage found above their threshold.
     pending_failures: Vec<usize>,
+    /// Pin-ball collision data (None unless the case enables collisions).
+    collision: Option<CollisionData>,
     threads: usize,
 }
 
@@ -100,6 +102,13 @@ impl<R: Real> CpuSolid<R> {
                 Vec::new()
             },
             pending_failures: Vec::new(),
+            collision: case.collision.map(|c| CollisionData {
+                k: c.k,
+                pos: p.pos.clone(),
+                rho: (0..n).map(|i| case.materials[p.material[i] as usize].density).collect(),
+                shear: (0..n).map(|i| case.materials[p.material[i] as usize].mu()).collect(),
+                dp: p.dp,
+            }),
             load_group: bc.load_group.clone(),
             constraint_group: bc.constraint_group.clone(),
             threads,
@@ -211,7 +220,117 @@ impl<R: Real> CpuSolid<R> {
     }
 }
 
+/// What the collision stage needs besides the state.
+struct CollisionData {
+    /// K of Eq. 26.
+    k: f64,
+    /// Reference positions.
+    pos: Vec<[f64; 2]>,
+    /// Density of each particle.
+    rho: Vec<f64>,
+    /// Shear modulus G of each particle.
+    shear: Vec<f64>,
+    /// Lattice spacing (contact distance; radius R = Dp/2).
+    dp: f64,
+}
+
+impl<R: Real> CpuSolid<R> {
+    /// Pin-ball collision force on every particle from the non-bonded
+    /// particles it overlaps (distance < Dp), paper Eq. 26-29, added to the
+    /// accelerations. Neighbours are found by sorting the particles into cells
+    /// of size Dp at their current positions.
+    fn collision_forces(&mut self, dt: f64) {
+        let Some(c) = self.collision.as_ref() else { return };
+        let h = c.dp;
+        let x: Vec<[f64; 2]> = c
+            .pos
+            .iter()
+            .zip(&self.u)
+            .map(|(p, u)| [p[0] + u[0].to_f64(), p[1] + u[1].to_f64()])
+            .collect();
+        let cell = |q: &[f64; 2]| -> (i64, i64) { ((q[0] / h).floor() as i64, (q[1] / h).floor() as i64) };
+        let key = |cx: i64, cz: i64| -> u64 { (((cx + (1 << 30)) as u64) << 32) | ((cz + (1 << 30)) as u64 & 0xffff_ffff) };
+        let mut keys: Vec<(u64, u32)> = x
+            .iter()
+            .enumerate()
+            .filter(|(_, q)| q[0].is_finite() && q[1].is_finite())
+            .map(|(i, q)| {
+                let (cx, cz) = cell(q);
+                (key(cx, cz), i as u32)
+            })
+            .collect();
+        keys.par_sort_unstable();
+        let r = 0.5 * h;
+        let this = &*self;
+        let forces: Vec<[f64; 2]> = (0..x.len())
+            .into_par_iter()
+            .with_min_len(MIN_LEN)
+            .map(|i| {
+                let xi = x[i];
+                if !(xi[0].is_finite() && xi[1].is_finite()) {
+                    return [0.0; 2];
+                }
+                let (cx, cz) = cell(&xi);
+                let vi = this.v[i];
+                let mut f = [0.0; 2];
+                for dx in -1..=1 {
+                    for dz in -1..=1 {
+                        let k = key(cx + dx, cz + dz);
+                        let start = keys.partition_point(|e| e.0 < k);
+                        for &(kk, j) in &keys[start..] {
+                            if kk != k {
+                                break;
+                            }
+                            let j = j as usize;
+                            if j == i {
+                                continue;
+                            }
+                            let d = [xi[0] - x[j][0], xi[1] - x[j][1]];
+                            let dist = (d[0] * d[0] + d[1] * d[1]).sqrt();
+                            if dist >= h || dist == 0.0 {
+                                continue;
+                            }
+                            // Only particles without an intact bond between them.
+                            let bonded = (0..SLOTS).any(|s| this.nbr[i][s] as usize == j && (this.intact[i] >> s) & 1 == 1);
+                            if bonded {
+                                continue;
+                            }
+                            let e = [d[0] / dist, d[1] / dist];
+                            let p = h - dist;
+                            let vj = this.v[j];
+                            // Approach rate: (v_I - v_J) . (r_J - r_I) / |r_J - r_I| (Eq. 29).
+                            let pdot = -((vi[0].to_f64() - vj[0].to_f64()) * e[0] + (vi[1].to_f64() - vj[1].to_f64()) * e[1]);
+                            if pdot <= 0.0 {
+                                continue; // F1 = 0 (Eq. 27), so min(F1, F2) = 0
+                            }
+                            let (mi, mj) = (c.rho[i] * r * r * r, c.rho[j] * r * r * r);
+                            let f1 = mi * mj / (mi + mj) * pdot / dt;
+                            let g = c.shear[i] * c.shear[j] / (c.shear[i] + c.shear[j]);
+                            let f2 = g * (r * r / (r + r)).sqrt() * p.powf(1.5);
+                            let fc = c.k * f1.min(f2);
+                            f[0] += fc * e[0];
+                            f[1] += fc * e[1];
+                        }
+                    }
+                }
+                f
+            })
+            .collect();
+        for (i, fc) in forces.iter().enumerate() {
+            if fc[0] != 0.0 || fc[1] != 0.0 {
+                let im = self.inv_mass[i];
+                self.acc[i][0] += R::from_f64(fc[0]) * im;
+                self.acc[i][1] += R::from_f64(fc[1]) * im;
+            }
+        }
+    }
+}
+
 impl<R: Real> SolidBackend for CpuSolid<R> {
+    fn collide(&mut self, dt: f64) {
+        self.collision_forces(dt);
+    }
+
     fn describe(&self) -> String {
         format!(
             "cpu {}, {} thread{}",

@@ -85,6 +85,9 @@ pub trait SolidBackend {
     fn bond_sums(&mut self);
     /// Stage 2: forces -> accelerations; returns sums when asked.
     fn bond_force(&mut self, input: &ForceInput) -> ForceReductions;
+    /// Collision stage: adds the pin-ball contact forces (Eq. 26-29) to the
+    /// accelerations of the last force stage; `dt` is the time step of Eq. 27.
+    fn collide(&mut self, dt: f64);
     /// Fracture stage: breaks every bond of the particles the last force stage
     /// found above their failure threshold; returns those particles.
     fn fracture(&mut self) -> Vec<usize>;

@@ -356,6 +356,24 @@ pub struct ExecParams {
     pub dt_fixed: Option<f64>,
 }
 
+/// Pin-ball collision (paper Eq. 26-29) between solid particles that share no
+/// intact bond: F = K min(F1, F2) along the line of centres while they overlap
+/// (distance < Dp).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Collision {
+    /// The case-dependent factor K of Eq. 26 \[-\].
+    pub k: f64,
+}
+
+/// `<initials><velocity mk x z/>`: the velocity of a group at t = 0.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InitialVelocity {
+    /// Group.
+    pub mk: u32,
+    /// Velocity (x, z) \[m/s\].
+    pub velocity: [f64; 2],
+}
+
 /// Values computed by `gencase` and recorded in the resolved case.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Resolved {
@@ -402,6 +420,10 @@ pub struct Case {
     pub exec: ExecParams,
     /// Present in a case written by gencase.
     pub resolved: Option<Resolved>,
+    /// Pin-ball collision between non-bonded solid particles, if enabled.
+    pub collision: Option<Collision>,
+    /// Initial velocities by group.
+    pub initial_velocities: Vec<InitialVelocity>,
 }
 
 impl Case {

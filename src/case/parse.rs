@@ -221,7 +221,17 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     cx.check(
         casedef,
         &[],
-        &["vars", "constantsdef", "geometry", "materials", "solids", "cracks", "boundaries"],
+        &[
+            "vars",
+            "constantsdef",
+            "geometry",
+            "materials",
+            "solids",
+            "cracks",
+            "boundaries",
+            "collisions",
+            "initials",
+        ],
     )?;
 
     let mut gravity = [0.0, 0.0];
@@ -652,8 +662,33 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default()
     });
+    let collision = match cx.one_child(casedef, "collisions")? {
+        None => None,
+        Some(c) => {
+            cx.check(c, &["K"], &[])?;
+            Some(Collision { k: cx.positive(c, "K")? })
+        }
+    };
+    let mut initial_velocities = Vec::new();
+    if let Some(ini) = cx.one_child(casedef, "initials")? {
+        cx.check(ini, &[], &["velocity"])?;
+        for v in &ini.children {
+            cx.check(v, &["mk", "x", "y", "z"], &[])?;
+            let mk = cx.u32_attr(v, "mk")?.ok_or_else(|| cx.err(v, "missing attribute 'mk'".into()))?;
+            if !solids.iter().any(|s| s.mk == mk) {
+                return Err(cx.err(v, format!("mk {mk} is not a <solid> of the case")));
+            }
+            cx.opt_f64(v, "y")?;
+            initial_velocities.push(InitialVelocity {
+                mk,
+                velocity: [cx.opt_f64(v, "x")?.unwrap_or(0.0), cx.opt_f64(v, "z")?.unwrap_or(0.0)],
+            });
+        }
+    }
     let vars = var_order.iter().map(|k| (k.clone(), vars[k].clone())).collect();
     let case = Case {
+        collision,
+        initial_velocities,
         file: file.to_string(),
         name,
         vars,

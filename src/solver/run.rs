@@ -263,8 +263,23 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
         }
     };
 
+    if !case.initial_velocities.is_empty() {
+        let v: Vec<[f64; 2]> = (0..p.len())
+            .map(|i| {
+                case.initial_velocities
+                    .iter()
+                    .find(|iv| iv.mk == p.mk[i])
+                    .map(|iv| iv.velocity)
+                    .unwrap_or([0.0; 2])
+            })
+            .collect();
+        solid.set_state(&vec![[0.0; 2]; p.len()], &v);
+    }
     solid.bond_sums();
     solid.bond_force(&force_input(0.0, damping, false));
+    if plan.has(Stage::Collision) {
+        solid.collide(dt);
+    }
     let health_every = 200u64;
     loop {
         let finished = t >= case.exec.time_max - eps || converged.is_some();
@@ -339,6 +354,9 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
             .as_ref()
             .is_some_and(|r| r.coefficient.is_none() || step % r.check_every as u64 == 0);
         let red = solid.bond_force(&force_input(t, damping, want));
+        if plan.has(Stage::Collision) {
+            solid.collide(dt);
+        }
         if plan.has(Stage::Fracture) {
             let failed = solid.fracture();
             if !failed.is_empty() {

@@ -16,6 +16,8 @@ pub enum Stage {
     Gravity,
     /// Mass-proportional damping of dynamic relaxation, with its convergence check.
     Relaxation,
+    /// Pin-ball collision between non-bonded solid particles (paper Eq. 26-29).
+    Collision,
     /// Brittle failure: sigma_1 (and K_I) of every particle against its
     /// material's threshold each step; failed particles lose all their bonds.
     Fracture,
@@ -38,6 +40,7 @@ impl Stage {
             Stage::ExternalLoads => "external_loads",
             Stage::Gravity => "gravity",
             Stage::Relaxation => "relaxation",
+            Stage::Collision => "collision",
             Stage::Fracture => "fracture",
             Stage::Integrate => "integrate",
             Stage::Constraints => "constraints",
@@ -70,6 +73,9 @@ impl StagePlan {
         }
         if case.relaxation.is_some() {
             stages.push(Stage::Relaxation);
+        }
+        if case.collision.is_some() {
+            stages.push(Stage::Collision);
         }
         if crate::solver::run::used_materials(case).any(|m| m.failure.is_some()) {
             stages.push(Stage::Fracture);
