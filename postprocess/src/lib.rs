@@ -62,3 +62,30 @@ pub fn parse_point(s: &str) -> Result<[f64; 2], String> {
         _ => Err(format!("--point {s}: expected X,Z in metres")),
     }
 }
+
+/// Ends a post-processing binary: exit code 0, or the error as one line
+/// `TOOL: error: ...` on stderr and exit code 1.
+pub fn finish(tool: &str, result: Result<(), String>) -> std::process::ExitCode {
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{tool}: error: {}", e.replace('\n', " "));
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+/// Writes a text file, the error naming the path.
+pub fn write_text(path: &Path, text: &str) -> Result<(), String> {
+    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The crack fronts of a run's case; an error naming the case file when the
+/// case has no `<crack>` (`why` says what the tool needed them for).
+pub fn crack_fronts_of(run: &Run, case_dir: &Path, why: &str) -> Result<Vec<lpmsph::fracture::CrackFront>, String> {
+    let fronts = lpmsph::fracture::crack_fronts(&run.case, &run.particles);
+    if fronts.is_empty() {
+        return Err(format!("{}: the case has no <crack>: {why}", case_dir.join("case.xml").display()));
+    }
+    Ok(fronts)
+}

@@ -21,10 +21,8 @@
 //! per branch tip per snapshot).
 
 use clap::Parser;
-use lpmsph::fracture::crack_fronts;
 use lpmsph::model::particles::damage_of;
 use lpmsph_postprocess::{load_run, read_snapshot};
-use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -81,13 +79,7 @@ fn link(points: &[[f64; 2]], d: f64) -> Vec<usize> {
 
 fn run(a: &Args) -> Result<(), String> {
     let run = load_run(&a.rundir, a.case.as_ref().unwrap_or(&a.rundir))?;
-    let fronts = crack_fronts(&run.case, &run.particles);
-    if fronts.is_empty() {
-        return Err(format!(
-            "{}: the case has no <crack>: no initial tip to track from",
-            a.rundir.join("case.xml").display()
-        ));
-    }
+    let fronts = lpmsph_postprocess::crack_fronts_of(&run, a.case.as_ref().unwrap_or(&a.rundir), "no initial tip to track from")?;
     let p = &run.particles;
     let dp = p.dp;
     // Per crack: (time, tips [(x, z, r)]).
@@ -170,20 +162,12 @@ fn run(a: &Args) -> Result<(), String> {
     }
     for (file, text) in [("CrackTips.csv", main), ("CrackBranches.csv", branches)] {
         let out = a.rundir.join(file);
-        std::fs::File::create(&out)
-            .and_then(|mut f| f.write_all(text.as_bytes()))
-            .map_err(|e| format!("{}: {e}", out.display()))?;
+        lpmsph_postprocess::write_text(&out, &text)?;
         lpmsph::say!("wrote {}", out.display());
     }
     Ok(())
 }
 
 fn main() -> ExitCode {
-    match run(&Args::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("lpmsph-cracktip: error: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    lpmsph_postprocess::finish("lpmsph-cracktip", run(&Args::parse()))
 }

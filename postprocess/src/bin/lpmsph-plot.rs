@@ -160,11 +160,5 @@ fn run(a: &Args) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    match run(&Args::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("lpmsph-plot: error: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    lpmsph_postprocess::finish("lpmsph-plot", run(&Args::parse()))
 }

@@ -10,7 +10,6 @@ use lpmsph::gen::select;
 use lpmsph::model::particles::damage_of;
 use lpmsph::stages::bond::principal_stresses;
 use lpmsph_postprocess::{load_run, parse_point, read_snapshot};
-use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -136,9 +135,7 @@ fn run(a: &Args) -> Result<(), String> {
             ));
         }
     }
-    std::fs::File::create(&out)
-        .and_then(|mut f| f.write_all(csv.as_bytes()))
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+    lpmsph_postprocess::write_text(&out, &csv)?;
     lpmsph::say!(
         "wrote {} ({} points x {} snapshots)",
         out.display(),
@@ -149,11 +146,5 @@ fn run(a: &Args) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    match run(&Args::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("lpmsph-probe: error: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    lpmsph_postprocess::finish("lpmsph-probe", run(&Args::parse()))
 }

@@ -4,9 +4,8 @@
 //! Writes `SIF.csv` and prints the last value of each crack.
 
 use clap::Parser;
-use lpmsph::fracture::{crack_fronts, stress_intensity};
+use lpmsph::fracture::stress_intensity;
 use lpmsph_postprocess::{load_run, read_snapshot};
-use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -29,13 +28,11 @@ struct Args {
 
 fn run(a: &Args) -> Result<(), String> {
     let run = load_run(&a.rundir, a.case.as_ref().unwrap_or(&a.rundir))?;
-    let fronts = crack_fronts(&run.case, &run.particles);
-    if fronts.is_empty() {
-        return Err(format!(
-            "{}: the case has no <crack>: there is no stress intensity factor to compute",
-            a.rundir.join("case.xml").display()
-        ));
-    }
+    let fronts = lpmsph_postprocess::crack_fronts_of(
+        &run,
+        a.case.as_ref().unwrap_or(&a.rundir),
+        "there is no stress intensity factor to compute",
+    )?;
     let out = a.out.clone().unwrap_or_else(|| a.rundir.join("SIF.csv"));
     let mut csv =
         String::from("time [s],crack,method,particle,x [m],z [m],sigma1 [Pa],K_I [Pa m^0.5],sigma_n [Pa],K_I_sigma_n [Pa m^0.5]\n");
@@ -65,9 +62,7 @@ fn run(a: &Args) -> Result<(), String> {
             last.push((f.crack.name.clone(), s.time, k, r.k_i_sigma_n));
         }
     }
-    std::fs::File::create(&out)
-        .and_then(|mut f| f.write_all(csv.as_bytes()))
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+    lpmsph_postprocess::write_text(&out, &csv)?;
     for (name, t, k, kn) in last {
         lpmsph::say!("crack {name}: K_I = {k:.6e} Pa m^0.5 at t = {t:.6e} s (from sigma_n instead of sigma_1: {kn:.6e})");
     }
@@ -76,11 +71,5 @@ fn run(a: &Args) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    match run(&Args::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("lpmsph-sif: error: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    lpmsph_postprocess::finish("lpmsph-sif", run(&Args::parse()))
 }

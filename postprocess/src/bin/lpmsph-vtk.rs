@@ -182,11 +182,5 @@ fn run(a: &Args) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    match run(&Args::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("lpmsph-vtk: error: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    lpmsph_postprocess::finish("lpmsph-vtk", run(&Args::parse()))
 }
