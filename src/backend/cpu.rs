@@ -2,7 +2,7 @@
 //! in f32 or f64. Gather formulation (each particle sums over its own slots),
 //! so no atomics are needed and the result does not depend on the thread count.
 
-use super::{Energies, ForceInput, ForceReductions, IntegrateInput, SolidBackend, SolidFields};
+use super::{Damping, Energies, ForceInput, ForceReductions, Health, IntegrateInput, RawState, SolidBackend, SolidFields};
 use crate::case::Case;
 use crate::model::lattice::{opposite, NO_NEIGHBOUR, SLOTS, SLOT_LAYER};
 use crate::model::particles::SolidParticles;
@@ -53,6 +53,14 @@ pub struct CpuSolid<R: Real> {
     threshold: Vec<R>,
     /// Particles the last force stage found above their threshold.
     pending_failures: Vec<usize>,
+    /// Step of the last force stage.
+    pending_step: u64,
+    /// Failures since the last `take_failures`, (step, particle).
+    failures: Vec<(u64, usize)>,
+    /// Damping coefficient of adaptive relaxation (None before the first force stage).
+    adaptive_damping: Option<f64>,
+    /// Coefficient of the last force stage with fixed damping.
+    fixed_damping: f64,
     /// Pin-ball collision data (None unless the case enables collisions).
     collision: Option<CollisionData>,
     threads: usize,
@@ -102,6 +110,10 @@ impl<R: Real> CpuSolid<R> {
                 Vec::new()
             },
             pending_failures: Vec::new(),
+            pending_step: 0,
+            failures: Vec::new(),
+            adaptive_damping: None,
+            fixed_damping: 0.0,
             collision: case.collision.map(|c| CollisionData {
                 k: c.k,
                 pos: p.pos.clone(),
@@ -123,13 +135,6 @@ impl<R: Real> CpuSolid<R> {
     /// True when empty.
     pub fn is_empty(&self) -> bool {
         self.u.is_empty()
-    }
-
-    /// Sets displacement and velocity (restart, tests).
-    pub fn set_state(&mut self, u: &[[f64; 2]], v: &[[f64; 2]]) {
-        self.u = u.iter().map(|x| r2(*x)).collect();
-        self.u_comp = vec![[R::ZERO; 2]; u.len()];
-        self.v = v.iter().map(|x| r2(*x)).collect();
     }
 
     /// Same-layer sums S_I^l of particle `i` (unscaled) and the elongation of each slot.
@@ -359,12 +364,23 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
     }
 
     fn bond_force(&mut self, input: &ForceInput) -> ForceReductions {
+        match input.damping {
+            Damping::Adaptive { initial, .. } => {
+                self.adaptive_damping.get_or_insert(initial);
+            }
+            Damping::Fixed(c) => self.fixed_damping = c,
+        }
         let mut acc = std::mem::take(&mut self.acc);
         let fracture = !self.threshold.is_empty();
         let this = &*self;
         let loads: Vec<[R; 2]> = input.loads.iter().map(|f| r2(*f)).collect();
         let g: [R; 2] = r2(input.gravity);
-        let c = R::from_f64(input.damping);
+        let (c, adaptive) = match input.damping {
+            Damping::Fixed(c) => (c, false),
+            Damping::Adaptive { initial, .. } => (self.adaptive_damping.unwrap_or(initial), true),
+        };
+        let c = R::from_f64(c);
+        let want = input.reductions || adaptive;
         let (red, failed) = acc
             .par_iter_mut()
             .with_min_len(MIN_LEN)
@@ -395,7 +411,7 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
                 let im = this.inv_mass[i];
                 let vi = this.v[i];
                 *a = [(f[0] + fext[0]) * im + g[0] - c * vi[0], (f[1] + fext[1]) * im + g[1] - c * vi[1]];
-                if !input.reductions {
+                if !want {
                     return (ForceReductions::default(), failed);
                 }
                 let mask = if this.constraint_group.is_empty() {
@@ -434,10 +450,46 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
             );
         self.acc = acc;
         self.pending_failures = failed;
-        red
+        self.pending_step = input.step;
+        if let Damping::Adaptive { max, .. } = input.damping {
+            if red.m_u2 > 0.0 {
+                let w2 = (-red.u_dot_f / red.m_u2).max(0.0);
+                self.adaptive_damping = Some((2.0 * w2.sqrt()).min(max));
+            }
+        }
+        if input.reductions {
+            red
+        } else {
+            ForceReductions::default()
+        }
     }
 
-    fn fracture(&mut self) -> Vec<usize> {
+    fn damping(&mut self) -> f64 {
+        self.adaptive_damping.unwrap_or(self.fixed_damping)
+    }
+
+    fn take_failures(&mut self) -> Vec<(u64, usize)> {
+        std::mem::take(&mut self.failures)
+    }
+
+    fn set_state(&mut self, u: &[[f64; 2]], v: &[[f64; 2]]) {
+        self.u = u.iter().map(|x| r2(*x)).collect();
+        self.u_comp = vec![[R::ZERO; 2]; u.len()];
+        self.v = v.iter().map(|x| r2(*x)).collect();
+    }
+
+    fn raw_state(&mut self) -> RawState {
+        let f = |a: &Vec<[R; 2]>| a.iter().map(|x| [x[0].to_f64(), x[1].to_f64()]).collect();
+        RawState {
+            u: f(&self.u),
+            v: f(&self.v),
+            acc: f(&self.acc),
+            ts: f(&self.ts),
+            intact: self.intact.clone(),
+        }
+    }
+
+    fn fracture(&mut self) {
         let mut failed = std::mem::take(&mut self.pending_failures);
         failed.sort_unstable();
         for &i in &failed {
@@ -451,7 +503,8 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
             }
             self.intact[i] = 0;
         }
-        failed
+        let step = self.pending_step;
+        self.failures.extend(failed.into_iter().map(|i| (step, i)));
     }
 
     fn internal_forces(&mut self, idx: &[usize]) -> Vec<[f64; 2]> {
@@ -530,18 +583,25 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
             .collect()
     }
 
-    fn max_speed(&self) -> (f64, usize) {
-        self.v
-            .par_iter()
-            .enumerate()
-            .map(|(i, v)| ((v[0].to_f64().powi(2) + v[1].to_f64().powi(2)).sqrt(), i))
-            .reduce(|| (0.0, 0), |a, b| if b.0 > a.0 { b } else { a })
-    }
-
-    fn first_non_finite(&self) -> Option<usize> {
-        self.u
+    fn health(&mut self) -> Health {
+        let non_finite = self
+            .u
             .par_iter()
             .zip(self.v.par_iter())
-            .position_first(|(u, v)| !(u[0].is_finite() && u[1].is_finite() && v[0].is_finite() && v[1].is_finite()))
+            .position_first(|(u, v)| !(u[0].is_finite() && u[1].is_finite() && v[0].is_finite() && v[1].is_finite()));
+        let (max_speed, fastest) = self
+            .v
+            .par_iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let s = (v[0].to_f64().powi(2) + v[1].to_f64().powi(2)).sqrt();
+                (if s.is_finite() { s } else { 0.0 }, i)
+            })
+            .reduce(|| (0.0, 0), |a, b| if b.0 > a.0 || (b.0 == a.0 && b.1 < a.1) { b } else { a });
+        Health {
+            max_speed,
+            fastest,
+            non_finite,
+        }
     }
 }

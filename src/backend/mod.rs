@@ -1,8 +1,13 @@
 //! Backends run the stages of [`crate::stages`] over all particles. The CPU
-//! backend (rayon) is the fallback and the oracle; the GPU backend (wgpu)
-//! implements the same [`SolidBackend`] interface.
+//! backend (rayon) is the fallback and the oracle; the GPU backend (wgpu,
+//! WGSL kernels in `kernels/`) implements the same [`SolidBackend`] interface.
+//!
+//! The interface lets a GPU keep its data resident and queue many steps per
+//! submission: only the calls that return values to the host (reductions
+//! asked for, failures, fields, samples, health) wait for the device.
 
 pub mod cpu;
+pub mod gpu;
 
 use crate::stages::bond::principal_stresses;
 
@@ -29,10 +34,61 @@ pub struct ForceInput {
     pub masks: Vec<u32>,
     /// Body acceleration (x, z).
     pub gravity: [f64; 2],
-    /// Mass-proportional damping coefficient c \[1/s\] (a -= c v).
-    pub damping: f64,
-    /// Compute [`ForceReductions`].
+    /// Mass-proportional damping (a -= c v).
+    pub damping: Damping,
+    /// Return [`ForceReductions`] to the host (a GPU waits for them).
     pub reductions: bool,
+    /// Time-step index (recorded with the failures of this stage).
+    pub step: u64,
+}
+
+/// Damping of the force stage.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Damping {
+    /// A fixed coefficient c \[1/s\] (0: undamped).
+    Fixed(f64),
+    /// Underwood's adaptive dynamic relaxation: after every force stage the
+    /// backend sets c = 2 omega_min with omega_min^2 = -u.F_int / (m |u|^2)
+    /// (a Rayleigh quotient of the current displacement), at most `max`; the
+    /// next force stage uses it. Starts at `initial`.
+    Adaptive {
+        /// Coefficient before the first update \[1/s\].
+        initial: f64,
+        /// Upper bound \[1/s\].
+        max: f64,
+    },
+}
+
+impl Default for Damping {
+    fn default() -> Self {
+        Damping::Fixed(0.0)
+    }
+}
+
+/// What the health checks read.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Health {
+    /// Largest speed |v| \[m/s\] among finite particles.
+    pub max_speed: f64,
+    /// The particle that has it.
+    pub fastest: usize,
+    /// First particle with a non-finite displacement or velocity.
+    pub non_finite: Option<usize>,
+}
+
+/// Raw state of every particle, in f64 (parity checks, restarts).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RawState {
+    /// Displacement.
+    pub u: Vec<[f64; 2]>,
+    /// Velocity.
+    pub v: Vec<[f64; 2]>,
+    /// Acceleration of the last force stage.
+    pub acc: Vec<[f64; 2]>,
+    /// T_I S_I^l of the last bond-sum stage.
+    pub ts: Vec<[f64; 2]>,
+    /// Intact-bond masks.
+    pub intact: Vec<u32>,
 }
 
 /// Per-step inputs of the integrate stage.
@@ -83,14 +139,20 @@ pub trait SolidBackend {
     fn describe(&self) -> String;
     /// Stage 1: same-layer elongation sums.
     fn bond_sums(&mut self);
-    /// Stage 2: forces -> accelerations; returns sums when asked.
+    /// Stage 2: forces -> accelerations; returns the sums when
+    /// `input.reductions` (zeros otherwise).
     fn bond_force(&mut self, input: &ForceInput) -> ForceReductions;
+    /// Damping coefficient the next force stage will use \[1/s\].
+    fn damping(&mut self) -> f64;
     /// Collision stage: adds the pin-ball contact forces (Eq. 26-29) to the
     /// accelerations of the last force stage; `dt` is the time step of Eq. 27.
     fn collide(&mut self, dt: f64);
     /// Fracture stage: breaks every bond of the particles the last force stage
-    /// found above their failure threshold; returns those particles.
-    fn fracture(&mut self) -> Vec<usize>;
+    /// found above their failure threshold.
+    fn fracture(&mut self);
+    /// The particles that failed since the last call, with the step of the
+    /// force stage that found them, sorted by (step, particle).
+    fn take_failures(&mut self) -> Vec<(u64, usize)>;
     /// Internal (bond) forces on some particles from the current state \[N\].
     fn internal_forces(&mut self, idx: &[usize]) -> Vec<[f64; 2]>;
     /// Stage 3: kick, constraints, drift.
@@ -99,8 +161,15 @@ pub trait SolidBackend {
     fn fields(&mut self) -> (SolidFields, Energies);
     /// Stress of some particles (probes), (u, stress) each.
     fn sample(&mut self, idx: &[usize]) -> Vec<([f64; 2], [f64; 3])>;
-    /// Maximum speed |v| and the particle that has it.
-    fn max_speed(&self) -> (f64, usize);
-    /// First particle with a non-finite displacement or velocity.
-    fn first_non_finite(&self) -> Option<usize>;
+    /// Largest speed and first non-finite particle.
+    fn health(&mut self) -> Health;
+    /// Sets displacement and velocity (initial conditions, restarts).
+    fn set_state(&mut self, u: &[[f64; 2]], v: &[[f64; 2]]);
+    /// The raw state, for checks.
+    fn raw_state(&mut self) -> RawState;
+    /// An error the device reported since the last call (GPU validation,
+    /// device loss, failed readback); the CPU has none.
+    fn fault(&mut self) -> Option<String> {
+        None
+    }
 }

@@ -85,8 +85,9 @@ fn measure<R: Real>(text: &str, threads: usize, seconds: f64, fracture: bool) ->
             loads: tb.loads.clone(),
             masks: tb.masks.clone(),
             gravity: [0.0; 2],
-            damping: 0.0,
+            damping: lpmsph::backend::Damping::Fixed(0.0),
             reductions: false,
+            step: 0,
         };
         let ii = IntegrateInput {
             kick: dt,

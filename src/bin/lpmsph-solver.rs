@@ -3,7 +3,7 @@
 
 use clap::Parser;
 use lpmsph::model::real::Precision;
-use lpmsph::solver::{run_case, RunOptions};
+use lpmsph::solver::{run_case, BackendChoice, RunOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -19,6 +19,11 @@ struct Args {
     /// Arithmetic precision: f32 (default) or f64 (reference).
     #[arg(long, default_value = "f32", value_parser = ["f32", "f64"])]
     precision: String,
+    /// Where the stages run: gpu (wgpu; an error without an adapter), cpu
+    /// (rayon) or auto (the GPU when one opens, else the CPU). WGPU_BACKEND and
+    /// WGPU_ADAPTER_NAME choose the adapter.
+    #[arg(long, default_value = "auto", value_parser = ["auto", "gpu", "cpu"])]
+    backend: String,
     /// Worker threads (default: all cores).
     #[arg(long, default_value_t = 0)]
     threads: usize,
@@ -39,6 +44,7 @@ fn main() -> ExitCode {
         precision: Precision::parse(&args.precision).expect("clap checked the value"),
         threads: args.threads,
         quiet: args.quiet,
+        backend: BackendChoice::parse(&args.backend).expect("clap checked the value"),
     };
     match run_case(&opts) {
         Ok(s) => {

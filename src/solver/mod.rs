@@ -5,4 +5,4 @@ pub mod boundary;
 pub mod outputs;
 pub mod run;
 
-pub use run::{run_case, RunOptions, RunSummary};
+pub use run::{run_case, BackendChoice, RunOptions, RunSummary};

@@ -3,11 +3,12 @@
 use super::boundary::BoundarySetup;
 use super::outputs::{FractureWriter, ProbeWriter, ReactionWriter, RunWriter};
 use crate::backend::cpu::CpuSolid;
-use crate::backend::{ForceInput, IntegrateInput, SolidBackend};
+use crate::backend::gpu::{GpuContext, GpuSolid};
+use crate::backend::{Damping, ForceInput, IntegrateInput, SolidBackend};
 use crate::case::Case;
 use crate::gen::select;
 use crate::model::particles::SolidParticles;
-use crate::model::real::{Precision, Real};
+use crate::model::real::Precision;
 use crate::stages::{Stage, StagePlan};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -26,6 +27,66 @@ pub struct RunOptions {
     pub threads: usize,
     /// No progress bar and only warnings.
     pub quiet: bool,
+    /// Which backend runs the stages.
+    pub backend: BackendChoice,
+}
+
+/// `--backend`: where the stages run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum BackendChoice {
+    /// The CPU (rayon), in f32 or f64.
+    Cpu,
+    /// A GPU through wgpu (f32); an error when none can be opened.
+    Gpu,
+    /// The GPU when an adapter can be opened and the case runs there, else
+    /// the CPU with a log line saying why.
+    #[default]
+    Auto,
+}
+
+impl BackendChoice {
+    /// Parses `cpu`, `gpu` or `auto`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "cpu" => Some(Self::Cpu),
+            "gpu" => Some(Self::Gpu),
+            "auto" => Some(Self::Auto),
+            _ => None,
+        }
+    }
+}
+
+/// Opens the backend the options ask for.
+fn open_gpu(case: &Case, p: &SolidParticles, bc: &BoundarySetup, choice: BackendChoice) -> Result<Option<GpuSolid>, String> {
+    let fallback = |why: String| -> Result<Option<GpuSolid>, String> {
+        if choice == BackendChoice::Gpu {
+            Err(format!("--backend gpu: {why}"))
+        } else {
+            log::info!("backend auto: {why}; running on the CPU");
+            Ok(None)
+        }
+    };
+    let ctx = match crate::backend::gpu::context::open() {
+        Ok(c) => std::sync::Arc::new(c),
+        Err(e) => return fallback(e),
+    };
+    log_adapter(&ctx);
+    match GpuSolid::new(ctx, case, p, bc) {
+        Ok(s) => {
+            log::info!(
+                "GPU memory: {:.1} MiB ({:.0} bytes per particle)",
+                s.device_bytes() as f64 / (1 << 20) as f64,
+                s.device_bytes() as f64 / p.len().max(1) as f64
+            );
+            Ok(Some(s))
+        }
+        Err(e) => fallback(e),
+    }
+}
+
+fn log_adapter(ctx: &GpuContext) {
+    log::info!("GPU adapter: {}", ctx.describe());
+    log::info!("GPU limits: {}", ctx.describe_limits());
 }
 
 /// What a finished run reports.
@@ -103,9 +164,33 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
         .num_threads(threads)
         .build()
         .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
-    pool.install(|| match opts.precision {
-        Precision::F32 => run_with::<f32>(&case, &particles, opts, threads),
-        Precision::F64 => run_with::<f64>(&case, &particles, opts, threads),
+    let bc = BoundarySetup::new(&case, &particles).map_err(|e| e.to_string())?;
+    let gpu = match (opts.backend, opts.precision) {
+        (BackendChoice::Gpu, Precision::F64) => return Err(
+            "--precision f64 runs on the CPU only (the GPU kernels are float32, which every GPU has): use --backend cpu or --precision f32"
+                .into(),
+        ),
+        (BackendChoice::Cpu, _) | (BackendChoice::Auto, Precision::F64) => None,
+        (choice, Precision::F32) => open_gpu(&case, &particles, &bc, choice)?,
+    };
+    pool.install(|| match (gpu, opts.precision) {
+        (Some(g), _) => run_with(&case, &particles, &bc, opts, g, "f32"),
+        (None, Precision::F32) => run_with(
+            &case,
+            &particles,
+            &bc,
+            opts,
+            CpuSolid::<f32>::new(&case, &particles, &bc, threads),
+            "f32",
+        ),
+        (None, Precision::F64) => run_with(
+            &case,
+            &particles,
+            &bc,
+            opts,
+            CpuSolid::<f64>::new(&case, &particles, &bc, threads),
+            "f64",
+        ),
     })
 }
 
@@ -126,10 +211,15 @@ pub fn time_step(case: &Case) -> (f64, f64) {
     (case.exec.dt_fixed.unwrap_or(case.exec.dt_safety * dt_crit), dt_crit)
 }
 
-fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads: usize) -> Result<RunSummary, String> {
+fn run_with<B: SolidBackend>(
+    case: &Case,
+    p: &SolidParticles,
+    bc: &BoundarySetup,
+    opts: &RunOptions,
+    mut solid: B,
+    precision: &str,
+) -> Result<RunSummary, String> {
     let plan = StagePlan::for_case(case);
-    let bc = BoundarySetup::new(case, p).map_err(|e| e.to_string())?;
-    let mut solid = CpuSolid::<R>::new(case, p, &bc, threads);
     let (dt, dt_crit) = time_step(case);
     let c_max = used_materials(case).map(|m| m.c_longitudinal()).fold(0.0, f64::max);
     log::info!(
@@ -195,7 +285,7 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
     };
     let mut fracture_log =
         FractureWriter::new(&opts.out_dir, plan.has(Stage::Fracture)).map_err(|e| format!("{}: {e}", opts.out_dir.display()))?;
-    let (mut total_failed, mut first_failure) = (0usize, None::<(f64, u64, usize)>);
+    let mut failures = FailureTally::default();
     let mut probes = match &case.probes {
         Some(pr) => {
             let info: Vec<_> = pr
@@ -224,7 +314,17 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
     };
 
     let relax = case.relaxation.clone();
-    let mut damping = relax.as_ref().and_then(|r| r.coefficient).unwrap_or(0.0);
+    // Fixed damping, or adaptive (the backend updates it after every force stage).
+    let damping_mode = match relax.as_ref() {
+        None => Damping::Fixed(0.0),
+        Some(r) => match r.coefficient {
+            Some(c) => Damping::Fixed(c),
+            None => Damping::Adaptive {
+                initial: 0.0,
+                max: 0.5 / dt,
+            },
+        },
+    };
     let mut residual = f64::NAN;
     let mut converged = None;
     // Convergence of dynamic relaxation needs both a small force residual and a
@@ -243,14 +343,15 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
     let start = Instant::now();
 
     let tables = |t: f64| bc.tables(case, t);
-    let force_input = |t: f64, damping: f64, reductions: bool| {
+    let force_input = |t: f64, step: u64, reductions: bool| {
         let tb = tables(t);
         ForceInput {
             loads: tb.loads,
             masks: tb.masks,
             gravity: case.gravity,
-            damping,
+            damping: damping_mode,
             reductions,
+            step,
         }
     };
     let integrate_input = |t: f64, kick: f64, drift: f64| {
@@ -276,7 +377,7 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
         solid.set_state(&vec![[0.0; 2]; p.len()], &v);
     }
     solid.bond_sums();
-    solid.bond_force(&force_input(0.0, damping, false));
+    solid.bond_force(&force_input(0.0, 0, false));
     if plan.has(Stage::Collision) {
         solid.collide(dt);
     }
@@ -308,9 +409,12 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
         if output_due {
             // Velocity at the integer time for the output, then the second half kick.
             solid.integrate(&integrate_input(t, if step == 0 { 0.0 } else { 0.5 * dt }, 0.0));
-            if let Some(i) = solid.first_non_finite() {
+            let h = solid.health();
+            if let Some(i) = h.non_finite {
                 return Err(diagnose_non_finite(case, p, i, t, step, &writer));
             }
+            record_failures(&mut solid, &mut failures, dt, p, &mut fracture_log)?;
+            let damping = solid.damping();
             let t_fields = Instant::now();
             let (fields, energies) = solid.fields();
             log::debug!("fields computed in {:.3} s", t_fields.elapsed().as_secs_f64());
@@ -324,7 +428,7 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
                 residual,
                 damping,
                 start.elapsed().as_secs_f64(),
-                R::NAME,
+                precision,
             )?;
             log::info!(
                 "output {:4}: t = {t:.6e} s, step {step}, kinetic {:.4e} J, strain {:.4e} J{}",
@@ -350,81 +454,66 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
         t = (step + 1) as f64 * dt;
         step += 1;
         solid.bond_sums();
-        let want = relax
-            .as_ref()
-            .is_some_and(|r| r.coefficient.is_none() || step % r.check_every as u64 == 0);
-        let red = solid.bond_force(&force_input(t, damping, want));
+        let want = relax.as_ref().is_some_and(|r| step % r.check_every as u64 == 0);
+        let red = solid.bond_force(&force_input(t, step, want));
         if plan.has(Stage::Collision) {
             solid.collide(dt);
         }
         if plan.has(Stage::Fracture) {
-            let failed = solid.fracture();
-            if !failed.is_empty() {
-                total_failed += failed.len();
-                let i = failed[0];
-                if first_failure.is_none() {
-                    first_failure = Some((t, step, i));
-                    log::info!(
-                        "first fracture at t = {t:.6e} s (step {step}): particle {i} (mk {}) at x = {:.5e}, z = {:.5e} m",
-                        p.mk[i],
-                        p.pos[i][0],
-                        p.pos[i][1]
-                    );
-                }
-                fracture_log.write(t, step, &failed, total_failed, p)?;
-            }
+            solid.fracture();
         }
         if let Some(r) = &relax {
             if want {
-                if r.coefficient.is_none() && red.m_u2 > 0.0 {
-                    // Underwood's adaptive dynamic relaxation: c = 2 omega_min.
-                    let w2 = (-red.u_dot_f / red.m_u2).max(0.0);
-                    damping = (2.0 * w2.sqrt()).min(0.5 / dt);
+                residual = if red.reference2 > 0.0 {
+                    (red.residual2 / red.reference2).sqrt()
+                } else if red.residual2 == 0.0 {
+                    0.0
+                } else {
+                    f64::INFINITY
+                };
+                if residual < 0.9 * best_residual {
+                    best_residual = residual;
+                    stale_checks = 0;
+                } else {
+                    stale_checks += 1;
                 }
-                if step % r.check_every as u64 == 0 {
-                    residual = if red.reference2 > 0.0 {
-                        (red.residual2 / red.reference2).sqrt()
-                    } else if red.residual2 == 0.0 {
-                        0.0
-                    } else {
-                        f64::INFINITY
-                    };
-                    if residual < 0.9 * best_residual {
-                        best_residual = residual;
-                        stale_checks = 0;
-                    } else {
-                        stale_checks += 1;
-                    }
-                    mu2_history.push_back(red.m_u2);
-                    if mu2_history.len() > WINDOW as usize + 1 {
-                        mu2_history.pop_front();
-                    }
-                    let window_steps = WINDOW as usize * r.check_every;
-                    let stationary = mu2_history.len() == WINDOW as usize + 1 && (red.m_u2 - mu2_history[0]).abs() <= STATIONARY * red.m_u2;
-                    if r.stop && converged.is_none() {
-                        if stationary && residual < r.tolerance {
-                            converged = Some((step, residual));
-                            log::info!(
+                mu2_history.push_back(red.m_u2);
+                if mu2_history.len() > WINDOW as usize + 1 {
+                    mu2_history.pop_front();
+                }
+                let window_steps = WINDOW as usize * r.check_every;
+                let stationary = mu2_history.len() == WINDOW as usize + 1 && (red.m_u2 - mu2_history[0]).abs() <= STATIONARY * red.m_u2;
+                if r.stop && converged.is_none() {
+                    if stationary && residual < r.tolerance {
+                        converged = Some((step, residual));
+                        log::info!(
                                 "dynamic relaxation converged at step {step} (t = {t:.6e} s): residual {residual:.3e} < {:.1e}, displacement norm stationary to {STATIONARY:.0e} over {window_steps} steps",
                                 r.tolerance
                             );
-                        } else if stationary && stale_checks >= WINDOW && best_residual < 1e-2 {
-                            converged = Some((step, residual));
-                            log::info!(
+                    } else if stationary && stale_checks >= WINDOW && best_residual < 1e-2 {
+                        converged = Some((step, residual));
+                        log::info!(
                                 "dynamic relaxation reached the {} rounding floor at step {step} (t = {t:.6e} s): residual {residual:.3e} (tolerance {:.1e}) has not improved for {window_steps} steps and the displacement norm is stationary to {STATIONARY:.0e}",
-                                R::NAME,
+                                precision,
                                 r.tolerance
                             );
-                        }
                     }
                 }
             }
         }
         if step % health_every == 0 {
-            if let Some(i) = solid.first_non_finite() {
+            if let Some(e) = solid.fault() {
+                return Err(format!(
+                    "the backend failed at step {step}, t = {t:.6e} s: {e}. Last good snapshot: {}",
+                    last(&writer)
+                ));
+            }
+            let h = solid.health();
+            if let Some(i) = h.non_finite {
                 return Err(diagnose_non_finite(case, p, i, t, step, &writer));
             }
-            let (vmax, i) = solid.max_speed();
+            record_failures(&mut solid, &mut failures, dt, p, &mut fracture_log)?;
+            let (vmax, i) = (h.max_speed, h.fastest);
             if vmax > c_max {
                 return Err(format!(
                     "health check failed at step {step}, t = {t:.6e} s: particle {i} (mk {}, at x = {:.4e}, z = {:.4e} m) moves at {vmax:.4e} m/s, faster than the P-wave speed {c_max:.4e} m/s; usually the time step is above the stable bound or a load is far beyond what the material can carry. Last good snapshot: {}",
@@ -448,7 +537,12 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
     if let Some(rw) = reactions.as_mut() {
         rw.flush()?;
     }
+    record_failures(&mut solid, &mut failures, dt, p, &mut fracture_log)?;
+    if let Some(e) = solid.fault() {
+        return Err(format!("the backend failed by the end of the run: {e}"));
+    }
     fracture_log.flush()?;
+    let (total_failed, first_failure) = (failures.total, failures.first);
     let wall = start.elapsed().as_secs_f64();
     if let (Some(r), None) = (&relax, converged) {
         if r.stop {
@@ -499,6 +593,43 @@ fn run_with<R: Real>(case: &Case, p: &SolidParticles, opts: &RunOptions, threads
         summary.bond_updates_per_s()
     );
     Ok(summary)
+}
+
+/// Failures counted so far and the first one (time, step, particle).
+#[derive(Default)]
+struct FailureTally {
+    total: usize,
+    first: Option<(f64, u64, usize)>,
+}
+
+/// Moves the failures the backend found since the last call to Fracture.csv
+/// (one row per step, at the time of the step's force stage).
+fn record_failures<B: SolidBackend>(
+    solid: &mut B,
+    tally: &mut FailureTally,
+    dt: f64,
+    p: &SolidParticles,
+    log: &mut FractureWriter,
+) -> Result<(), String> {
+    let failed = solid.take_failures();
+    for chunk in failed.chunk_by(|a, b| a.0 == b.0) {
+        let step = chunk[0].0;
+        let t = step as f64 * dt;
+        let idx: Vec<usize> = chunk.iter().map(|e| e.1).collect();
+        tally.total += idx.len();
+        if tally.first.is_none() {
+            let i = idx[0];
+            tally.first = Some((t, step, i));
+            log::info!(
+                "first fracture at t = {t:.6e} s (step {step}): particle {i} (mk {}) at x = {:.5e}, z = {:.5e} m",
+                p.mk[i],
+                p.pos[i][0],
+                p.pos[i][1]
+            );
+        }
+        log.write(t, step, &idx, tally.total, p)?;
+    }
+    Ok(())
 }
 
 fn last(w: &RunWriter) -> String {
