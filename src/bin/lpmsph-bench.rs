@@ -1,21 +1,38 @@
-//! `lpmsph-bench`: throughput of the LPM step on the CPU backend (not a test).
+//! `lpmsph-bench`: throughput of the LPM step on the CPU and GPU backends,
+//! measured in the same run (not a test).
 //!
-//! Builds a square plate with a traction on two faces, runs the stages of one
-//! step (bond sums, bond force with loads, integrate) for a fixed number of
-//! steps and prints particle-bond updates per second (each bond counted from
-//! both of its particles, once per step) and particle-steps per second, for
-//! each size, thread count and precision, with the CPU use (process CPU time /
-//! wall time / threads) so a starved second core shows.
+//! Builds a plate with a traction on two faces, runs the stages of one step
+//! (bond sums, bond force with loads, integrate [, fracture]) for at least
+//! `--seconds` and prints particle-bond updates per second (each bond counted
+//! from both of its particles, once per step) and particle-steps per second,
+//! for each size, backend, thread count and precision, with the CPU use
+//! (process CPU time / wall time / threads) so a starved second core shows,
+//! the GPU/CPU ratio against the first CPU row of the same size, and for the
+//! GPU the device memory per particle and the fraction of a memory-bandwidth
+//! bound (the bytes each step must move, `BYTES_*` below, against
+//! `--bandwidth`).
 
 use clap::Parser;
 use lpmsph::backend::cpu::CpuSolid;
-use lpmsph::backend::{ForceInput, IntegrateInput, SolidBackend};
-use lpmsph::case::parse_case;
+use lpmsph::backend::gpu::{GpuContext, GpuSolid};
+use lpmsph::backend::{Damping, ForceInput, IntegrateInput, SolidBackend};
+use lpmsph::case::{parse_case, Case};
 use lpmsph::gen::build_particles;
-use lpmsph::model::real::Real;
+use lpmsph::model::particles::SolidParticles;
 use lpmsph::solver::boundary::BoundarySetup;
 use std::path::Path;
+use std::sync::Arc;
 use std::time::Instant;
+
+/// DRAM bytes per particle and elastic step when each particle's own data is
+/// read once and the neighbours' come from cache: bond sums 56 (u, intact,
+/// 8 neighbour indices, info; T S written), bond force 72 (u, v, T S, intact,
+/// neighbours, info; acc written), integrate 60 (u, Kahan term, v, acc, info
+/// read; u, Kahan term, v written).
+const BYTES_ELASTIC: f64 = 188.0;
+/// With fracture: the force stage writes the failed flag (4) and the fracture
+/// stage reads masks, flags and neighbours and writes masks (44).
+const BYTES_FRACTURE: f64 = 236.0;
 
 /// Benchmark of the LPM step.
 #[derive(Parser, Debug)]
@@ -24,11 +41,14 @@ struct Args {
     /// Particle counts (approximate: the plate is n_x x n_z with n_x = 2 n_z).
     #[arg(long, value_delimiter = ',', default_values_t = vec![10_000usize, 100_000])]
     sizes: Vec<usize>,
-    /// Thread counts.
+    /// Backends: cpu, gpu.
+    #[arg(long, value_delimiter = ',', default_values_t = vec!["cpu".to_string(), "gpu".to_string()])]
+    backends: Vec<String>,
+    /// Thread counts (CPU backend).
     #[arg(long, value_delimiter = ',', default_values_t = vec![1usize, 2])]
     threads: Vec<usize>,
-    /// Precisions.
-    #[arg(long, value_delimiter = ',', default_values_t = vec!["f32".to_string(), "f64".to_string()])]
+    /// Precisions of the CPU backend (the GPU runs f32).
+    #[arg(long, value_delimiter = ',', default_values_t = vec!["f32".to_string()])]
     precisions: Vec<String>,
     /// Minimum wall time per measurement \[s\].
     #[arg(long, default_value_t = 2.0)]
@@ -37,6 +57,9 @@ struct Args {
     /// strength is never reached, so the same bonds are updated).
     #[arg(long)]
     fracture: bool,
+    /// Memory bandwidth of the GPU for the bound column \[bytes/s\] (H100 SXM: 3.35e12).
+    #[arg(long, default_value_t = 3.0e12)]
+    bandwidth: f64,
 }
 
 fn plate_case(n: usize, fracture: bool) -> String {
@@ -72,76 +95,180 @@ fn cpu_time() -> f64 {
     }
 }
 
-fn measure<R: Real>(text: &str, threads: usize, seconds: f64, fracture: bool) -> (usize, usize, u64, f64, f64) {
+/// One measurement.
+struct Row {
+    particles: usize,
+    particle_bonds: usize,
+    steps: u64,
+    wall: f64,
+    cpu_use: f64,
+    device_bytes: Option<u64>,
+}
+
+fn setup(text: &str) -> (Case, SolidParticles, BoundarySetup) {
     let case = parse_case(text, "bench.xml", Path::new("."), &[]).expect("bench case parses");
     let p = build_particles(&case).expect("bench particles");
     let bc = BoundarySetup::new(&case, &p).expect("bench BCs");
+    (case, p, bc)
+}
+
+/// Runs steps until `seconds` have passed (waiting for the device at the end
+/// of each block of steps) and returns (steps, wall, CPU use).
+fn time_steps<B: SolidBackend>(s: &mut B, case: &Case, bc: &BoundarySetup, seconds: f64, fracture: bool, threads: usize) -> (u64, f64, f64) {
+    let dt = 0.8 * case.materials[0].lattice_constants(case.dp).dt_crit;
+    let tb = bc.tables(case, 0.0);
+    let fi = ForceInput {
+        loads: tb.loads.clone(),
+        masks: tb.masks.clone(),
+        gravity: [0.0; 2],
+        damping: Damping::Fixed(0.0),
+        reductions: false,
+        step: 0,
+    };
+    let ii = IntegrateInput {
+        kick: dt,
+        drift: dt,
+        masks: tb.masks,
+        velocity: tb.velocity,
+    };
+    let step = |s: &mut B| {
+        s.integrate(&ii);
+        s.bond_sums();
+        s.bond_force(&fi);
+        if fracture {
+            s.fracture();
+        }
+    };
+    for _ in 0..5 {
+        step(s);
+    }
+    s.health();
+    let (t0, c0) = (Instant::now(), cpu_time());
+    let mut steps = 0u64;
+    let mut block = 10u64;
+    while t0.elapsed().as_secs_f64() < seconds || steps < 10 {
+        for _ in 0..block {
+            step(s);
+        }
+        s.health(); // waits for the device
+        steps += block;
+        if t0.elapsed().as_secs_f64() < 0.1 * seconds {
+            block *= 2;
+        }
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    (steps, wall, (cpu_time() - c0) / wall / threads as f64)
+}
+
+fn measure_cpu<R: lpmsph::model::real::Real>(text: &str, threads: usize, seconds: f64, fracture: bool) -> Row {
+    let (case, p, bc) = setup(text);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
     pool.install(|| {
         let mut s = CpuSolid::<R>::new(&case, &p, &bc, threads);
-        let dt = 0.8 * case.materials[0].lattice_constants(case.dp).dt_crit;
-        let tb = bc.tables(&case, 0.0);
-        let fi = ForceInput {
-            loads: tb.loads.clone(),
-            masks: tb.masks.clone(),
-            gravity: [0.0; 2],
-            damping: lpmsph::backend::Damping::Fixed(0.0),
-            reductions: false,
-            step: 0,
-        };
-        let ii = IntegrateInput {
-            kick: dt,
-            drift: dt,
-            masks: tb.masks,
-            velocity: tb.velocity,
-        };
-        let step = |s: &mut CpuSolid<R>| {
-            s.integrate(&ii);
-            s.bond_sums();
-            s.bond_force(&fi);
-            if fracture {
-                s.fracture();
-            }
-        };
-        for _ in 0..5 {
-            step(&mut s);
+        let (steps, wall, cpu_use) = time_steps(&mut s, &case, &bc, seconds, fracture, threads);
+        Row {
+            particles: p.len(),
+            particle_bonds: p.intact.iter().map(|m| m.count_ones() as usize).sum(),
+            steps,
+            wall,
+            cpu_use,
+            device_bytes: None,
         }
-        let (t0, c0) = (Instant::now(), cpu_time());
-        let mut steps = 0u64;
-        while t0.elapsed().as_secs_f64() < seconds || steps < 10 {
-            for _ in 0..10 {
-                step(&mut s);
-            }
-            steps += 10;
-        }
-        let wall = t0.elapsed().as_secs_f64();
-        let cpu = cpu_time() - c0;
-        let pb: usize = p.intact.iter().map(|m| m.count_ones() as usize).sum();
-        (p.len(), pb, steps, wall, cpu / wall / threads as f64)
+    })
+}
+
+fn measure_gpu(ctx: &Arc<GpuContext>, text: &str, seconds: f64, fracture: bool) -> Result<Row, String> {
+    let (case, p, bc) = setup(text);
+    let mut s = GpuSolid::new(ctx.clone(), &case, &p, &bc)?;
+    let (steps, wall, cpu_use) = time_steps(&mut s, &case, &bc, seconds, fracture, 1);
+    if let Some(e) = s.fault() {
+        return Err(e);
+    }
+    Ok(Row {
+        particles: p.len(),
+        particle_bonds: p.intact.iter().map(|m| m.count_ones() as usize).sum(),
+        steps,
+        wall,
+        cpu_use,
+        device_bytes: Some(s.device_bytes()),
     })
 }
 
 fn main() {
     let a = Args::parse();
-    lpmsph::say!("lpmsph-bench: LPM step (bond_sums + bond_force [+ fracture] + integrate), CPU backend");
-    lpmsph::say!("| particles | threads | precision | steps | wall [s] | particle-bond updates/s | particle-steps/s | CPU use |");
-    lpmsph::say!("|---:|---:|---|---:|---:|---:|---:|---:|");
+    let gpu = if a.backends.iter().any(|b| b == "gpu") {
+        match lpmsph::backend::gpu::context::open() {
+            Ok(c) => {
+                lpmsph::say!("GPU: {}", c.describe());
+                lpmsph::say!("GPU limits: {}", c.describe_limits());
+                Some(Arc::new(c))
+            }
+            Err(e) => {
+                eprintln!("lpmsph-bench: error: --backends gpu: {e}");
+                std::process::exit(1);
+            }
+        }
+    } else {
+        None
+    };
+    lpmsph::say!("lpmsph-bench: LPM step (bond_sums + bond_force [+ fracture] + integrate)");
+    lpmsph::say!("| particles | backend | threads | precision | steps | wall [s] | particle-bond updates/s | particle-steps/s | CPU use | GPU/CPU | device bytes/particle | of bandwidth bound |");
+    lpmsph::say!("|---:|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     let variants: &[bool] = if a.fracture { &[false, true] } else { &[false] };
     for &n in &a.sizes {
         for &frac in variants {
             let text = plate_case(n, frac);
-            for prec in &a.precisions {
-                for &t in &a.threads {
-                    let (np, pb, steps, wall, use_) = match prec.as_str() {
-                        "f64" => measure::<f64>(&text, t, a.seconds, frac),
-                        _ => measure::<f32>(&text, t, a.seconds, frac),
+            let mut cpu_ref: Option<f64> = None;
+            for backend in &a.backends {
+                let runs: Vec<(String, usize, Row)> = match backend.as_str() {
+                    "gpu" => match measure_gpu(gpu.as_ref().expect("opened"), &text, a.seconds, frac) {
+                        Ok(r) => vec![("f32".into(), 1, r)],
+                        Err(e) => {
+                            lpmsph::say!("| ~{n} | gpu | - | f32 | - | - | {e} | | | | | |");
+                            continue;
+                        }
+                    },
+                    _ => {
+                        let mut v = Vec::new();
+                        for prec in &a.precisions {
+                            for &t in &a.threads {
+                                let r = match prec.as_str() {
+                                    "f64" => measure_cpu::<f64>(&text, t, a.seconds, frac),
+                                    _ => measure_cpu::<f32>(&text, t, a.seconds, frac),
+                                };
+                                v.push((prec.clone(), t, r));
+                            }
+                        }
+                        v
+                    }
+                };
+                for (prec, t, r) in runs {
+                    let rate = r.particle_bonds as f64 * r.steps as f64 / r.wall;
+                    let psteps = r.particles as f64 * r.steps as f64 / r.wall;
+                    let ratio = match (backend.as_str(), cpu_ref) {
+                        ("gpu", Some(c)) => format!("{:.2}", rate / c),
+                        _ => String::new(),
+                    };
+                    if backend == "cpu" && cpu_ref.is_none() {
+                        cpu_ref = Some(rate);
+                    }
+                    let (mem, bound) = match r.device_bytes {
+                        Some(b) => {
+                            let bytes = if frac { BYTES_FRACTURE } else { BYTES_ELASTIC };
+                            (
+                                format!("{:.0}", b as f64 / r.particles as f64),
+                                format!("{:.1} %", 100.0 * psteps * bytes / a.bandwidth),
+                            )
+                        }
+                        None => (String::new(), String::new()),
                     };
                     lpmsph::say!(
-                        "| {np} | {t} | {prec}{} | {steps} | {wall:.2} | {:.3e} | {:.3e} | {:.0} % |",
+                        "| {} | {backend} | {t} | {prec}{} | {} | {:.2} | {rate:.3e} | {psteps:.3e} | {:.0} % | {ratio} | {mem} | {bound} |",
+                        r.particles,
                         if frac { " + fracture" } else { "" },
-                        pb as f64 * steps as f64 / wall,
-                        np as f64 * steps as f64 / wall,
-                        100.0 * use_
+                        r.steps,
+                        r.wall,
+                        100.0 * r.cpu_use
                     );
                 }
             }

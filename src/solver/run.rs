@@ -66,7 +66,7 @@ fn open_gpu(case: &Case, p: &SolidParticles, bc: &BoundarySetup, choice: Backend
             Ok(None)
         }
     };
-    let ctx = match crate::backend::gpu::context::open() {
+    let ctx = match crate::backend::gpu::context::open_with(choice == BackendChoice::Gpu) {
         Ok(c) => std::sync::Arc::new(c),
         Err(e) => return fallback(e),
     };

@@ -110,6 +110,13 @@ fn rank(t: wgpu::DeviceType) -> u8 {
 /// Opens the adapter the environment asks for; `Err` says why none could be
 /// used (the `auto` backend falls back to the CPU on it).
 pub fn open() -> Result<GpuContext, String> {
+    open_with(true)
+}
+
+/// Like [`open`]; with `software = false` a CPU (software) adapter such as
+/// lavapipe is refused unless `WGPU_ADAPTER_NAME` names it: the `auto`
+/// backend would run 10-25x slower there than on the CPU backend.
+pub fn open_with(software: bool) -> Result<GpuContext, String> {
     let backends = backends_from_env()?;
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
     desc.backends = backends;
@@ -138,6 +145,16 @@ pub fn open() -> Result<GpuContext, String> {
                 ));
             }
             found
+        }
+        Err(_) if !software => {
+            let hw: Vec<_> = adapters.into_iter().filter(|a| a.get_info().device_type != wgpu::DeviceType::Cpu).collect();
+            if hw.is_empty() {
+                return Err(format!(
+                    "only software adapters found ({}), slower than the CPU backend (--backend gpu uses them)",
+                    names.join(", ")
+                ));
+            }
+            hw
         }
         Err(_) => adapters,
     };

@@ -189,6 +189,10 @@ impl GpuSolid {
             };
         }
 
+        // wgpu's error scopes are a per-device stack: solids built on one
+        // device from several threads must not interleave them.
+        static BUILD: std::sync::Mutex<()> = std::sync::Mutex::new(());
+        let _guard = BUILD.lock().unwrap_or_else(|e| e.into_inner());
         let scope = dev.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
         let mut bytes = 0u64;

@@ -1,0 +1,115 @@
+//! Whole cases on the GPU backend against the CPU backend (both f32) at CI
+//! size: case A (static K_I by dynamic relaxation), case C (dynamic K_I
+//! history) and case D (dynamic fracture). Needs a GPU adapter (CI: Mesa
+//! lavapipe); a missing one fails unless LPMSPH_SKIP_GPU is set.
+
+mod common;
+use common::*;
+use lpmsph::fracture::{crack_fronts, stress_intensity};
+use std::path::{Path, PathBuf};
+
+fn skip() -> bool {
+    if std::env::var_os("LPMSPH_SKIP_GPU").is_some() {
+        eprintln!("LPMSPH_SKIP_GPU set: GPU case skipped");
+        return true;
+    }
+    false
+}
+
+/// gencase + solver on `backend` in its own directory.
+fn run(case: &str, name: &str, vars: &[(&str, &str)], backend: &str) -> PathBuf {
+    let d = pipeline(case, &format!("{name}_{backend}"), vars, &["--backend", backend]);
+    let summary = std::fs::read_to_string(d.join("Run.summary")).unwrap();
+    assert!(summary.contains(&format!("backend {backend} f32")), "{summary}");
+    d
+}
+
+/// (time, K_I) of the first crack in every snapshot.
+fn k_history(dir: &Path) -> Vec<(f64, f64)> {
+    let case = lpmsph::case::read_case(&dir.join("case.xml"), &[]).unwrap();
+    let p = lpmsph::io::particle_file::read(&dir.join("particles.lpm")).unwrap();
+    let fronts = crack_fronts(&case, &p);
+    lpmsph::io::snapshot::list(dir)
+        .iter()
+        .map(|f| {
+            let s = lpmsph::io::snapshot::read(f).unwrap();
+            (s.time, stress_intensity(&fronts[0], &s.fields, p.dp).k_i)
+        })
+        .collect()
+}
+
+fn summary_value(dir: &Path, key: &str) -> String {
+    let s = std::fs::read_to_string(dir.join("Run.summary")).unwrap();
+    s.lines()
+        .find_map(|l| l.strip_prefix(&format!("{key} ")).map(str::to_string))
+        .unwrap_or_else(|| panic!("{key} not in Run.summary"))
+}
+
+#[test]
+fn case_a_static_sif_matches_the_cpu() {
+    if skip() {
+        return;
+    }
+    let case = "xml_cases/A_edge_crack_sif/CaseA_RB_Def.xml";
+    let c = run(case, "gpu_case_a", &[("dp", "1e-4")], "cpu");
+    let g = run(case, "gpu_case_a", &[("dp", "1e-4")], "gpu");
+    let (kc, kg) = (k_history(&c).last().unwrap().1, k_history(&g).last().unwrap().1);
+    println!("case A dp = 0.1 mm: K_I cpu {kc:.6e}, gpu {kg:.6e} ({:+.2e} relative)", kg / kc - 1.0);
+    assert!((kg / kc - 1.0).abs() < 5e-3, "K_I gpu {kg} vs cpu {kc}");
+    assert!(summary_value(&g, "relaxation").starts_with("converged"), "GPU relaxation converged");
+    assert!((kg / 0.7660e6 - 1.0).abs() < 0.025, "GPU K_I {kg} against the reference 0.766 MPa m^0.5");
+}
+
+#[test]
+fn case_c_dynamic_sif_history_matches_the_cpu() {
+    if skip() {
+        return;
+    }
+    let case = "xml_cases/C_dynamic_sif/CaseC_step_Def.xml";
+    let c = k_history(&run(case, "gpu_case_c", &[], "cpu"));
+    let g = k_history(&run(case, "gpu_case_c", &[], "gpu"));
+    assert_eq!(c.len(), g.len(), "same snapshots");
+    let kmax = c.iter().map(|x| x.1.abs()).fold(0.0, f64::max);
+    let worst = c.iter().zip(&g).map(|(a, b)| (b.1 - a.1).abs() / kmax).fold(0.0, f64::max);
+    println!("case C: {} snapshots, largest K_I difference {worst:.2e} of the peak", c.len());
+    assert!(kmax > 0.0 && worst < 5e-3, "K_I histories differ by {worst:e} of the peak");
+}
+
+#[test]
+fn case_d_fracture_matches_the_cpu() {
+    if skip() {
+        return;
+    }
+    let case = "xml_cases/D_crack_branching/CaseD_Def.xml";
+    let vars = [("dp", "5e-4")];
+    let c = run(case, "gpu_case_d", &vars, "cpu");
+    let g = run(case, "gpu_case_d", &vars, "gpu");
+    let first = |d: &Path| -> u64 {
+        let f = summary_value(d, "first_fracture");
+        f.split_whitespace().nth(3).unwrap().parse().unwrap()
+    };
+    let failed = |d: &Path| -> f64 { summary_value(d, "failed_particles").parse().unwrap() };
+    let (sc, sg) = (first(&c), first(&g));
+    let (nc, ng) = (failed(&c), failed(&g));
+    println!("case D dp = 0.5 mm: first fracture at step {sc} (cpu) / {sg} (gpu); failed particles {nc} / {ng}");
+    assert_eq!(sc, sg, "first fracture step");
+    assert!(nc > 20.0 && (ng / nc - 1.0).abs() < 0.1, "failed particles cpu {nc} gpu {ng}");
+    // The same particles until the crack has run: compare the failures of the
+    // first half of the failure log.
+    let log = |d: &Path| -> Vec<(u64, u64)> {
+        std::fs::read_to_string(d.join("Fracture.csv"))
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                (f[1].parse().unwrap(), f[4].parse().unwrap())
+            })
+            .collect()
+    };
+    let (lc, lg) = (log(&c), log(&g));
+    let early = lc.len() / 2;
+    let same = lc[..early].iter().filter(|e| lg.contains(e)).count();
+    println!("case D: {same} of the first {early} failure rows identical");
+    assert!(same as f64 >= 0.9 * early as f64, "{same} of {early} early failures agree");
+}

@@ -1,0 +1,281 @@
+//! Parity of every GPU kernel with its CPU float32 twin on random scenes:
+//! two bonded materials, a crack, randomly broken bonds, loads, imposed
+//! velocities, fixed components and random displacements and velocities.
+//!
+//! These tests need a GPU adapter; CI installs Mesa's lavapipe. A missing
+//! adapter is a failure, not a skip (set LPMSPH_SKIP_GPU=1 to skip them on a
+//! machine that cannot have one).
+
+use lpmsph::backend::cpu::CpuSolid;
+use lpmsph::backend::gpu::{GpuContext, GpuSolid};
+use lpmsph::backend::{Damping, ForceInput, IntegrateInput, SolidBackend};
+use lpmsph::case::{parse_case, Case};
+use lpmsph::gen::build_particles;
+use lpmsph::model::lattice::{opposite, SLOTS};
+use lpmsph::model::particles::SolidParticles;
+use lpmsph::solver::boundary::BoundarySetup;
+use std::path::Path;
+use std::sync::{Arc, OnceLock};
+
+fn gpu() -> Option<Arc<GpuContext>> {
+    static CTX: OnceLock<Result<Arc<GpuContext>, String>> = OnceLock::new();
+    let c = CTX.get_or_init(|| lpmsph::backend::gpu::context::open().map(Arc::new));
+    match c {
+        Ok(c) => Some(c.clone()),
+        Err(e) if std::env::var_os("LPMSPH_SKIP_GPU").is_some() => {
+            eprintln!("LPMSPH_SKIP_GPU set and no GPU: {e}");
+            None
+        }
+        Err(e) => panic!("no GPU adapter for the GPU tests: {e} (install mesa-vulkan-drivers, or set LPMSPH_SKIP_GPU=1)"),
+    }
+}
+
+/// Deterministic pseudo-random numbers in [-1, 1).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+}
+
+/// A 40 x 24 plate of steel bonded to a softer half, an RB crack, a traction
+/// on the top, the bottom fixed in z and the left edge driven in x; fracture
+/// by Rankine at `uts`.
+fn scene(uts: f64) -> (Case, SolidParticles, BoundarySetup) {
+    let text = format!(
+        r#"<case name="parity"><casedef>
+        <constantsdef><gravity x="0.5" y="0" z="-9.81" /></constantsdef>
+        <geometry><definition dp="1e-3"><pointmin x="0" y="0" z="0" /><pointmax x="0.04" y="0" z="0.024" /></definition>
+        <commands><mainlist>
+          <setmksolid mk="1" /><drawbox><point x="0" y="0" z="0" /><size x="0.04" y="0" z="0.012" /></drawbox>
+          <setmksolid mk="2" /><drawbox><point x="0" y="0" z="0.012" /><size x="0.04" y="0" z="0.012" /></drawbox>
+        </mainlist></commands></geometry>
+        <materials>
+          <material name="steel" E="210e9" nu="0.3" rho="7800" model="plane_strain" sigma_uts="{uts}" criterion="rankine" />
+          <material name="soft" E="70e9" nu="0.22" rho="2700" model="plane_stress" thickness="0.01" sigma_uts="{uts}" criterion="rankine" />
+        </materials>
+        <solids><solid mk="1" material="steel" /><solid mk="2" material="soft" /></solids>
+        <cracks><crack name="c" method="RB"><start x="0.02" y="0" z="-0.001" /><tip x="0.02" y="0" z="0.008" /></crack></cracks>
+        <boundaries>
+          <traction name="top" mk="2" face="zmax" z="1e8" />
+          <fixed name="bottom" mk="1" face="zmin" components="z" />
+          <velocity name="left" mk="1" face="xmin" x="-0.5" />
+        </boundaries>
+        </casedef><execution><parameters><parameter key="TimeMax" value="1e-6" /><parameter key="TimeOut" value="1e-6" /></parameters></execution></case>"#
+    );
+    let case = parse_case(&text, "parity.xml", Path::new("."), &[]).expect("scene parses");
+    let mut p = build_particles(&case).expect("scene particles");
+    // Break 5 % of the bonds at random, in both particles' masks.
+    let mut r = Lcg(7);
+    for i in 0..p.len() {
+        for s in 0..SLOTS {
+            if (p.intact[i] >> s) & 1 == 1 && r.next() > 0.9 {
+                let j = p.nbr[i][s] as usize;
+                p.intact[i] &= !(1 << s);
+                p.intact[j] &= !(1 << opposite(s));
+            }
+        }
+    }
+    let bc = BoundarySetup::new(&case, &p).expect("scene BCs");
+    (case, p, bc)
+}
+
+/// Random displacements of strain size `eps` (dp = 1 mm) and velocities up to 1 m/s.
+fn random_state(n: usize, eps: f64, seed: u64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    let mut r = Lcg(seed);
+    let u = (0..n).map(|_| [eps * 1e-3 * r.next(), eps * 1e-3 * r.next()]).collect();
+    let v = (0..n).map(|_| [r.next(), r.next()]).collect();
+    (u, v)
+}
+
+/// Largest difference relative to the largest magnitude.
+fn rel_diff(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
+    let scale = a.iter().flat_map(|x| x.iter()).fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
+    a.iter()
+        .zip(b)
+        .flat_map(|(x, y)| [(x[0] - y[0]).abs(), (x[1] - y[1]).abs()])
+        .fold(0.0, f64::max)
+        / scale
+}
+
+fn backends(uts: f64, eps: f64) -> Option<(CpuSolid<f32>, GpuSolid, Case, SolidParticles, BoundarySetup)> {
+    let ctx = gpu()?;
+    let (case, p, bc) = scene(uts);
+    let mut cpu = CpuSolid::<f32>::new(&case, &p, &bc, 1);
+    let mut gpu = GpuSolid::new(ctx, &case, &p, &bc).expect("GPU solid");
+    let (u, v) = random_state(p.len(), eps, 11);
+    cpu.set_state(&u, &v);
+    gpu.set_state(&u, &v);
+    Some((cpu, gpu, case, p, bc))
+}
+
+fn force_input(case: &Case, bc: &BoundarySetup, damping: Damping, reductions: bool) -> ForceInput {
+    let tb = bc.tables(case, 0.0);
+    ForceInput {
+        loads: tb.loads,
+        masks: tb.masks,
+        gravity: case.gravity,
+        damping,
+        reductions,
+        step: 3,
+    }
+}
+
+#[test]
+fn bond_sums_match() {
+    let Some((mut cpu, mut gpu, ..)) = backends(1e30, 1e-3) else { return };
+    cpu.bond_sums();
+    gpu.bond_sums();
+    let (a, b) = (cpu.raw_state(), gpu.raw_state());
+    let d = rel_diff(&a.ts, &b.ts);
+    assert!(d < 1e-5, "T S differ by {d:e} of the largest");
+    assert!(a.ts.iter().any(|x| x[0] != 0.0), "the scene has non-zero sums");
+}
+
+#[test]
+fn bond_force_with_loads_gravity_damping_and_reductions_match() {
+    let Some((mut cpu, mut gpu, case, _, bc)) = backends(1e30, 1e-3) else { return };
+    cpu.bond_sums();
+    gpu.bond_sums();
+    let fi = force_input(&case, &bc, Damping::Fixed(1.5e3), true);
+    let (rc, rg) = (cpu.bond_force(&fi), gpu.bond_force(&fi));
+    let (a, b) = (cpu.raw_state(), gpu.raw_state());
+    let d = rel_diff(&a.acc, &b.acc);
+    assert!(d < 1e-5, "accelerations differ by {d:e} of the largest");
+    for (name, x, y) in [
+        ("u.F", rc.u_dot_f, rg.u_dot_f),
+        ("m u^2", rc.m_u2, rg.m_u2),
+        ("residual^2", rc.residual2, rg.residual2),
+        ("reference^2", rc.reference2, rg.reference2),
+    ] {
+        assert!((x - y).abs() <= 1e-4 * x.abs(), "{name}: cpu {x:e} gpu {y:e}");
+    }
+    assert!(rc.reference2 > 0.0 && rc.u_dot_f != 0.0);
+}
+
+#[test]
+fn adaptive_damping_matches() {
+    let Some((mut cpu, mut gpu, case, _, bc)) = backends(1e30, 1e-3) else { return };
+    let fi = force_input(&case, &bc, Damping::Adaptive { initial: 10.0, max: 1e9 }, false);
+    for s in [&mut cpu as &mut dyn SolidBackend, &mut gpu] {
+        s.bond_sums();
+        s.bond_force(&fi);
+        s.bond_sums();
+        s.bond_force(&fi);
+    }
+    let (a, b) = (cpu.damping(), gpu.damping());
+    assert!(a > 10.0 && (a - b).abs() <= 1e-4 * a, "adaptive damping cpu {a:e} gpu {b:e}");
+    let d = rel_diff(&cpu.raw_state().acc, &gpu.raw_state().acc);
+    assert!(d < 1e-5, "accelerations with adaptive damping differ by {d:e}");
+}
+
+#[test]
+fn integrate_with_constraints_matches() {
+    let Some((mut cpu, mut gpu, case, _, bc)) = backends(1e30, 1e-3) else { return };
+    let fi = force_input(&case, &bc, Damping::Fixed(0.0), false);
+    let tb = bc.tables(&case, 0.0);
+    let ii = IntegrateInput {
+        kick: 1e-8,
+        drift: 2e-8,
+        masks: tb.masks.clone(),
+        velocity: tb.velocity.clone(),
+    };
+    for s in [&mut cpu as &mut dyn SolidBackend, &mut gpu] {
+        s.bond_sums();
+        s.bond_force(&fi);
+        for _ in 0..20 {
+            s.integrate(&ii);
+        }
+    }
+    let (a, b) = (cpu.raw_state(), gpu.raw_state());
+    let (du, dv) = (rel_diff(&a.u, &b.u), rel_diff(&a.v, &b.v));
+    assert!(du < 1e-6 && dv < 1e-6, "u differs by {du:e}, v by {dv:e}");
+    // The driven edge moves at -0.5 m/s in x; the fixed bottom has v_z = 0.
+    let left = &bc.members[2];
+    assert!(left.iter().all(|&i| (b.v[i][0] + 0.5).abs() < 1e-6), "imposed velocity on the GPU");
+    assert!(bc.members[1].iter().all(|&i| b.v[i][1] == 0.0), "fixed component on the GPU");
+}
+
+#[test]
+fn stress_energies_samples_and_internal_forces_match() {
+    let Some((mut cpu, mut gpu, ..)) = backends(1e30, 1e-3) else { return };
+    cpu.bond_sums();
+    gpu.bond_sums();
+    let ((fa, ea), (fb, eb)) = (cpu.fields(), gpu.fields());
+    let scale = fa.stress.iter().flat_map(|s| s.iter()).fold(0.0f64, |m, x| m.max(x.abs()));
+    let d = fa
+        .stress
+        .iter()
+        .zip(&fb.stress)
+        .flat_map(|(x, y)| (0..3).map(move |k| (x[k] - y[k]).abs()))
+        .fold(0.0, f64::max);
+    assert!(d < 1e-5 * scale, "stress differs by {:e} of the largest", d / scale);
+    assert!((ea.strain - eb.strain).abs() < 1e-5 * ea.strain, "strain energy {} vs {}", ea.strain, eb.strain);
+    assert!((ea.kinetic - eb.kinetic).abs() < 1e-5 * ea.kinetic, "kinetic energy {} vs {}", ea.kinetic, eb.kinetic);
+    assert_eq!(fa.intact, fb.intact);
+    let idx = [0usize, 17, 500, 959];
+    let (sa, sb) = (cpu.sample(&idx), gpu.sample(&idx));
+    for (x, y) in sa.iter().zip(&sb) {
+        assert!((x.0[0] - y.0[0]).abs() < 1e-12 && (x.1[0] - y.1[0]).abs() < 1e-5 * scale, "{x:?} vs {y:?}");
+    }
+    let (ia, ib) = (cpu.internal_forces(&idx), gpu.internal_forces(&idx));
+    let d = rel_diff(&ia, &ib);
+    assert!(d < 1e-5, "internal forces differ by {d:e}");
+}
+
+#[test]
+fn fracture_breaks_the_same_particles() {
+    // The threshold is the 80th percentile of sigma_1 of the random state, so
+    // about a fifth of the particles fail.
+    let Some((mut probe, ..)) = backends(1e30, 1e-3) else { return };
+    probe.bond_sums();
+    let (f, _) = probe.fields();
+    let sigma1: Vec<f64> = (0..f.stress.len()).map(|i| f.sigma1(i)).collect();
+    let mut sorted = sigma1.clone();
+    sorted.sort_by(f64::total_cmp);
+    let thr = sorted[sorted.len() * 4 / 5];
+    let Some((mut cpu, mut gpu, case, p, bc)) = backends(thr, 1e-3) else { return };
+    let fi = force_input(&case, &bc, Damping::Fixed(0.0), false);
+    for s in [&mut cpu as &mut dyn SolidBackend, &mut gpu] {
+        s.bond_sums();
+        s.bond_force(&fi);
+        s.fracture();
+    }
+    let (fa, fb) = (cpu.take_failures(), gpu.take_failures());
+    assert!(fa.len() > 20 && fa.len() < p.len() / 2, "{} failures: the scene should break some particles", fa.len());
+    // A particle within 1e-5 of its threshold may fall either way in f32.
+    let near = |i: usize| ((sigma1[i] - thr) / thr).abs() < 1e-5;
+    let only_a: Vec<_> = fa.iter().filter(|e| !fb.contains(e) && !near(e.1)).collect();
+    let only_b: Vec<_> = fb.iter().filter(|e| !fa.contains(e) && !near(e.1)).collect();
+    assert!(only_a.is_empty() && only_b.is_empty(), "cpu only {only_a:?}, gpu only {only_b:?}");
+    assert!(fa.iter().all(|e| e.0 == 3), "failures carry the step");
+    let (ma, mb) = (cpu.raw_state().intact, gpu.raw_state().intact);
+    assert_eq!(ma, mb, "intact masks after the fracture stage");
+    assert!(gpu.take_failures().is_empty(), "failures are reported once");
+    // Irreversible: another step on a relaxed state does not restore a bond.
+    let zero = vec![[0.0; 2]; p.len()];
+    gpu.set_state(&zero, &zero);
+    gpu.bond_sums();
+    gpu.bond_force(&fi);
+    gpu.fracture();
+    assert_eq!(gpu.raw_state().intact, mb);
+}
+
+#[test]
+fn health_finds_the_fastest_and_the_first_non_finite_particle() {
+    let Some((mut cpu, mut gpu, _, p, _)) = backends(1e30, 1e-3) else { return };
+    let (u, mut v) = random_state(p.len(), 1e-3, 5);
+    v[321] = [30.0, -40.0];
+    cpu.set_state(&u, &v);
+    gpu.set_state(&u, &v);
+    let (a, b) = (cpu.health(), gpu.health());
+    assert_eq!((a.fastest, b.fastest), (321, 321));
+    assert!((a.max_speed - 50.0).abs() < 1e-5 && (b.max_speed - 50.0).abs() < 1e-5);
+    assert_eq!((a.non_finite, b.non_finite), (None, None));
+    v[700][1] = f64::NAN;
+    v[900][0] = f64::INFINITY;
+    cpu.set_state(&u, &v);
+    gpu.set_state(&u, &v);
+    assert_eq!((cpu.health().non_finite, gpu.health().non_finite), (Some(700), Some(700)));
+}
