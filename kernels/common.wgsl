@@ -39,7 +39,7 @@ struct Step {
     flags: u32,         // FLAG_* below
     count: u32,         // number of entries the dispatch covers
     base: u32,          // first entry (stress kernel over a chunk)
-    pad1: u32,
+    dt: f32,            // time step of the collision force (Eq. 27)
     pad2: u32,
     groups: array<Group, MAX_GROUPS>,
     pad3: vec4<u32>,
@@ -56,7 +56,11 @@ struct Material {
     inv_mass: f32,
     inv_2v: f32,        // 1 / (2 V) of the virial stress [1/m^3]
     threshold: f32,     // sigma_1 at failure [Pa] (inf: no fracture)
-    pad: f32,
+    rho: f32,           // density [kg/m^3] (pin-ball mass rho R^3)
+    shear: f32,         // shear modulus G [Pa] (pin-ball Hertz force)
+    pad0: f32,
+    pad1: f32,
+    pad2: f32,
 }
 
 const MAX_MATERIALS: u32 = 64u;
@@ -69,6 +73,19 @@ struct Scene {
     uniform_k: u32,             // 1: one material everywhere
     pad0: u32,
     pad1: u32,
+    grid: vec4<f32>,            // collision cells: origin x, z, cell size (= Dp), K of Eq. 26
+    grid_n: vec4<u32>,          // cells in x, in z, total, particles per cell (CELL_CAP)
+}
+
+const CELL_CAP: u32 = 8u;
+
+// Collision cell of a current position, or 0xffffffff outside the grid.
+fn cell_of(x: vec2<f32>) -> u32 {
+    let c = floor((x - scene.grid.xy) / scene.grid.z);
+    if (!(c.x >= 0.0 && c.y >= 0.0 && c.x < f32(scene.grid_n.x) && c.y < f32(scene.grid_n.y))) {
+        return 0xffffffffu;
+    }
+    return u32(c.x) + u32(c.y) * scene.grid_n.x;
 }
 
 @group(1) @binding(0) var<uniform> scene: Scene;

@@ -54,10 +54,16 @@ fn case_a_static_sif_matches_the_cpu() {
     let c = run(case, "gpu_case_a", &[("dp", "1e-4")], "cpu");
     let g = run(case, "gpu_case_a", &[("dp", "1e-4")], "gpu");
     let (kc, kg) = (k_history(&c).last().unwrap().1, k_history(&g).last().unwrap().1);
-    println!("case A dp = 0.1 mm: K_I cpu {kc:.6e}, gpu {kg:.6e} ({:+.2e} relative)", kg / kc - 1.0);
+    println!(
+        "case A dp = 0.1 mm: K_I cpu {kc:.6e}, gpu {kg:.6e} ({:+.2e} relative)",
+        kg / kc - 1.0
+    );
     assert!((kg / kc - 1.0).abs() < 5e-3, "K_I gpu {kg} vs cpu {kc}");
     assert!(summary_value(&g, "relaxation").starts_with("converged"), "GPU relaxation converged");
-    assert!((kg / 0.7660e6 - 1.0).abs() < 0.025, "GPU K_I {kg} against the reference 0.766 MPa m^0.5");
+    assert!(
+        (kg / 0.7660e6 - 1.0).abs() < 0.025,
+        "GPU K_I {kg} against the reference 0.766 MPa m^0.5"
+    );
 }
 
 #[test]

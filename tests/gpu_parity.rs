@@ -124,7 +124,9 @@ fn force_input(case: &Case, bc: &BoundarySetup, damping: Damping, reductions: bo
 
 #[test]
 fn bond_sums_match() {
-    let Some((mut cpu, mut gpu, ..)) = backends(1e30, 1e-3) else { return };
+    let Some((mut cpu, mut gpu, ..)) = backends(1e30, 1e-3) else {
+        return;
+    };
     cpu.bond_sums();
     gpu.bond_sums();
     let (a, b) = (cpu.raw_state(), gpu.raw_state());
@@ -135,7 +137,9 @@ fn bond_sums_match() {
 
 #[test]
 fn bond_force_with_loads_gravity_damping_and_reductions_match() {
-    let Some((mut cpu, mut gpu, case, _, bc)) = backends(1e30, 1e-3) else { return };
+    let Some((mut cpu, mut gpu, case, _, bc)) = backends(1e30, 1e-3) else {
+        return;
+    };
     cpu.bond_sums();
     gpu.bond_sums();
     let fi = force_input(&case, &bc, Damping::Fixed(1.5e3), true);
@@ -156,7 +160,9 @@ fn bond_force_with_loads_gravity_damping_and_reductions_match() {
 
 #[test]
 fn adaptive_damping_matches() {
-    let Some((mut cpu, mut gpu, case, _, bc)) = backends(1e30, 1e-3) else { return };
+    let Some((mut cpu, mut gpu, case, _, bc)) = backends(1e30, 1e-3) else {
+        return;
+    };
     let fi = force_input(&case, &bc, Damping::Adaptive { initial: 10.0, max: 1e9 }, false);
     for s in [&mut cpu as &mut dyn SolidBackend, &mut gpu] {
         s.bond_sums();
@@ -172,7 +178,9 @@ fn adaptive_damping_matches() {
 
 #[test]
 fn integrate_with_constraints_matches() {
-    let Some((mut cpu, mut gpu, case, _, bc)) = backends(1e30, 1e-3) else { return };
+    let Some((mut cpu, mut gpu, case, _, bc)) = backends(1e30, 1e-3) else {
+        return;
+    };
     let fi = force_input(&case, &bc, Damping::Fixed(0.0), false);
     let tb = bc.tables(&case, 0.0);
     let ii = IntegrateInput {
@@ -199,7 +207,9 @@ fn integrate_with_constraints_matches() {
 
 #[test]
 fn stress_energies_samples_and_internal_forces_match() {
-    let Some((mut cpu, mut gpu, ..)) = backends(1e30, 1e-3) else { return };
+    let Some((mut cpu, mut gpu, ..)) = backends(1e30, 1e-3) else {
+        return;
+    };
     cpu.bond_sums();
     gpu.bond_sums();
     let ((fa, ea), (fb, eb)) = (cpu.fields(), gpu.fields());
@@ -211,13 +221,26 @@ fn stress_energies_samples_and_internal_forces_match() {
         .flat_map(|(x, y)| (0..3).map(move |k| (x[k] - y[k]).abs()))
         .fold(0.0, f64::max);
     assert!(d < 1e-5 * scale, "stress differs by {:e} of the largest", d / scale);
-    assert!((ea.strain - eb.strain).abs() < 1e-5 * ea.strain, "strain energy {} vs {}", ea.strain, eb.strain);
-    assert!((ea.kinetic - eb.kinetic).abs() < 1e-5 * ea.kinetic, "kinetic energy {} vs {}", ea.kinetic, eb.kinetic);
+    assert!(
+        (ea.strain - eb.strain).abs() < 1e-5 * ea.strain,
+        "strain energy {} vs {}",
+        ea.strain,
+        eb.strain
+    );
+    assert!(
+        (ea.kinetic - eb.kinetic).abs() < 1e-5 * ea.kinetic,
+        "kinetic energy {} vs {}",
+        ea.kinetic,
+        eb.kinetic
+    );
     assert_eq!(fa.intact, fb.intact);
     let idx = [0usize, 17, 500, 959];
     let (sa, sb) = (cpu.sample(&idx), gpu.sample(&idx));
     for (x, y) in sa.iter().zip(&sb) {
-        assert!((x.0[0] - y.0[0]).abs() < 1e-12 && (x.1[0] - y.1[0]).abs() < 1e-5 * scale, "{x:?} vs {y:?}");
+        assert!(
+            (x.0[0] - y.0[0]).abs() < 1e-12 && (x.1[0] - y.1[0]).abs() < 1e-5 * scale,
+            "{x:?} vs {y:?}"
+        );
     }
     let (ia, ib) = (cpu.internal_forces(&idx), gpu.internal_forces(&idx));
     let d = rel_diff(&ia, &ib);
@@ -235,7 +258,9 @@ fn fracture_breaks_the_same_particles() {
     let mut sorted = sigma1.clone();
     sorted.sort_by(f64::total_cmp);
     let thr = sorted[sorted.len() * 4 / 5];
-    let Some((mut cpu, mut gpu, case, p, bc)) = backends(thr, 1e-3) else { return };
+    let Some((mut cpu, mut gpu, case, p, bc)) = backends(thr, 1e-3) else {
+        return;
+    };
     let fi = force_input(&case, &bc, Damping::Fixed(0.0), false);
     for s in [&mut cpu as &mut dyn SolidBackend, &mut gpu] {
         s.bond_sums();
@@ -243,7 +268,11 @@ fn fracture_breaks_the_same_particles() {
         s.fracture();
     }
     let (fa, fb) = (cpu.take_failures(), gpu.take_failures());
-    assert!(fa.len() > 20 && fa.len() < p.len() / 2, "{} failures: the scene should break some particles", fa.len());
+    assert!(
+        fa.len() > 20 && fa.len() < p.len() / 2,
+        "{} failures: the scene should break some particles",
+        fa.len()
+    );
     // A particle within 1e-5 of its threshold may fall either way in f32.
     let near = |i: usize| ((sigma1[i] - thr) / thr).abs() < 1e-5;
     let only_a: Vec<_> = fa.iter().filter(|e| !fb.contains(e) && !near(e.1)).collect();
@@ -264,7 +293,9 @@ fn fracture_breaks_the_same_particles() {
 
 #[test]
 fn health_finds_the_fastest_and_the_first_non_finite_particle() {
-    let Some((mut cpu, mut gpu, _, p, _)) = backends(1e30, 1e-3) else { return };
+    let Some((mut cpu, mut gpu, _, p, _)) = backends(1e30, 1e-3) else {
+        return;
+    };
     let (u, mut v) = random_state(p.len(), 1e-3, 5);
     v[321] = [30.0, -40.0];
     cpu.set_state(&u, &v);
@@ -278,4 +309,51 @@ fn health_finds_the_fastest_and_the_first_non_finite_particle() {
     cpu.set_state(&u, &v);
     gpu.set_state(&u, &v);
     assert_eq!((cpu.health().non_finite, gpu.health().non_finite), (Some(700), Some(700)));
+}
+
+#[test]
+fn collision_matches_on_overlapping_blocks() {
+    let Some(ctx) = gpu() else { return };
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/xml_cases/collision_blocks/Blocks_Def.xml")).unwrap();
+    let case = parse_case(&text, "Blocks_Def.xml", Path::new("."), &[]).unwrap();
+    let p = build_particles(&case).unwrap();
+    let bc = BoundarySetup::new(&case, &p).unwrap();
+    let mut cpu = CpuSolid::<f32>::new(&case, &p, &bc, 1);
+    let mut gpu = GpuSolid::new(ctx, &case, &p, &bc).expect("GPU solid with collisions");
+    // Block 1 pushed 2.4 mm into the 3 mm between the facing particle rows
+    // (0.4 Dp overlap) and moving at 2 m/s, with a little noise.
+    let mut r = Lcg(3);
+    let u: Vec<[f64; 2]> = (0..p.len())
+        .map(|i| {
+            let shift = if p.mk[i] == 1 { 2.4e-3 } else { 0.0 };
+            [shift + 2e-6 * r.next(), 2e-6 * r.next()]
+        })
+        .collect();
+    let v: Vec<[f64; 2]> = (0..p.len()).map(|i| [if p.mk[i] == 1 { 2.0 } else { 0.0 }, 0.0]).collect();
+    let dt = 1e-7;
+    let fi = force_input(&case, &bc, Damping::Fixed(0.0), false);
+    let mut acc = Vec::new();
+    for s in [&mut cpu as &mut dyn SolidBackend, &mut gpu] {
+        s.set_state(&u, &v);
+        s.bond_sums();
+        s.bond_force(&fi);
+        let before = s.raw_state().acc;
+        s.collide(dt);
+        acc.push((before, s.raw_state().acc));
+    }
+    let contact = |k: usize| -> Vec<[f64; 2]> { acc[k].1.iter().zip(&acc[k].0).map(|(a, b)| [a[0] - b[0], a[1] - b[1]]).collect() };
+    let (cc, cg) = (contact(0), contact(1));
+    let touched = cc.iter().filter(|a| a[0] != 0.0).count();
+    let d = rel_diff(&cc, &cg);
+    println!("collision: {touched} particles in contact, contact accelerations differ by {d:.2e} of the largest");
+    assert!(touched >= 20, "the overlapping faces are in contact ({touched})");
+    assert!(d < 1e-4, "contact accelerations differ by {d:e} of the largest");
+    // Momentum: the contact forces sum to zero.
+    let m = case.materials[0].lattice_constants(p.dp).mass;
+    let px: f64 = cg.iter().map(|a| m * a[0]).sum();
+    let scale: f64 = cg.iter().map(|a| m * a[0].abs()).sum();
+    assert!(px.abs() < 1e-5 * scale, "net contact force {px:e} of {scale:e}");
+    assert!(gpu.fault().is_none(), "no cell overflow");
+    let _ = gpu.health();
+    assert!(gpu.fault().is_none(), "no cell overflow after the health check");
 }

@@ -15,7 +15,8 @@ fn every_kernel_validates() {
         let src = k.source();
         let m = module(&src, k.name);
         let mut v = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty());
-        v.validate(&m).unwrap_or_else(|e| panic!("{}.wgsl does not validate: {}", k.name, e.emit_to_string(&src)));
+        v.validate(&m)
+            .unwrap_or_else(|e| panic!("{}.wgsl does not validate: {}", k.name, e.emit_to_string(&src)));
         assert!(m.entry_points.iter().any(|e| e.name == "main"), "{}: no entry point main", k.name);
     }
 }
@@ -30,7 +31,11 @@ fn bindings_match_the_host() {
             .filter_map(|(_, g)| match (g.space, &g.binding) {
                 (naga::AddressSpace::Storage { access }, Some(b)) => {
                     assert_eq!(b.group, 0, "{}: storage buffer {:?} outside group 0", k.name, g.name);
-                    let a = if access.contains(naga::StorageAccess::STORE) { Access::ReadWrite } else { Access::Read };
+                    let a = if access.contains(naga::StorageAccess::STORE) {
+                        Access::ReadWrite
+                    } else {
+                        Access::Read
+                    };
                     Some((b.binding, a))
                 }
                 _ => None,
@@ -68,7 +73,11 @@ fn step_record_offsets_match_rust() {
     use std::mem::offset_of;
     let m = module(&lpmsph::backend::gpu::kernels::BOND_FORCE.source(), "bond_force");
     let members = |name: &str| -> Vec<(String, u32)> {
-        let (_, ty) = m.types.iter().find(|(_, t)| t.name.as_deref() == Some(name)).expect("struct exists");
+        let (_, ty) = m
+            .types
+            .iter()
+            .find(|(_, t)| t.name.as_deref() == Some(name))
+            .expect("struct exists");
         match &ty.inner {
             naga::TypeInner::Struct { members, .. } => members.iter().map(|x| (x.name.clone().unwrap_or_default(), x.offset)).collect(),
             _ => panic!("{name} is not a struct"),
@@ -88,7 +97,10 @@ fn step_record_offsets_match_rust() {
         ("groups", offset_of!(StepParams, groups)),
     ];
     for (name, off) in want {
-        let got = step.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("Step.{name} missing"));
+        let got = step
+            .iter()
+            .find(|(n, _)| n == name)
+            .unwrap_or_else(|| panic!("Step.{name} missing"));
         assert_eq!(got.1 as usize, off, "Step.{name}");
     }
     let scene = members("Scene");
@@ -98,7 +110,10 @@ fn step_record_offsets_match_rust() {
         ("n", offset_of!(SceneParams, n)),
         ("uniform_k", offset_of!(SceneParams, uniform_k)),
     ] {
-        let got = scene.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("Scene.{name} missing"));
+        let got = scene
+            .iter()
+            .find(|(n, _)| n == name)
+            .unwrap_or_else(|| panic!("Scene.{name} missing"));
         assert_eq!(got.1 as usize, off, "Scene.{name}");
     }
     let mat = members("Material");
@@ -110,7 +125,10 @@ fn step_record_offsets_match_rust() {
         ("inv_2v", offset_of!(MaterialRow, inv_2v)),
         ("threshold", offset_of!(MaterialRow, threshold)),
     ] {
-        let got = mat.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("Material.{name} missing"));
+        let got = mat
+            .iter()
+            .find(|(n, _)| n == name)
+            .unwrap_or_else(|| panic!("Material.{name} missing"));
         assert_eq!(got.1 as usize, off, "Material.{name}");
     }
 }

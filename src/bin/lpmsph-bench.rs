@@ -114,7 +114,14 @@ fn setup(text: &str) -> (Case, SolidParticles, BoundarySetup) {
 
 /// Runs steps until `seconds` have passed (waiting for the device at the end
 /// of each block of steps) and returns (steps, wall, CPU use).
-fn time_steps<B: SolidBackend>(s: &mut B, case: &Case, bc: &BoundarySetup, seconds: f64, fracture: bool, threads: usize) -> (u64, f64, f64) {
+fn time_steps<B: SolidBackend>(
+    s: &mut B,
+    case: &Case,
+    bc: &BoundarySetup,
+    seconds: f64,
+    fracture: bool,
+    threads: usize,
+) -> (u64, f64, f64) {
     let dt = 0.8 * case.materials[0].lattice_constants(case.dp).dt_crit;
     let tb = bc.tables(case, 0.0);
     let fi = ForceInput {

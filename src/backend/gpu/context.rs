@@ -147,7 +147,10 @@ pub fn open_with(software: bool) -> Result<GpuContext, String> {
             found
         }
         Err(_) if !software => {
-            let hw: Vec<_> = adapters.into_iter().filter(|a| a.get_info().device_type != wgpu::DeviceType::Cpu).collect();
+            let hw: Vec<_> = adapters
+                .into_iter()
+                .filter(|a| a.get_info().device_type != wgpu::DeviceType::Cpu)
+                .collect();
             if hw.is_empty() {
                 return Err(format!(
                     "only software adapters found ({}), slower than the CPU backend (--backend gpu uses them)",

@@ -42,8 +42,14 @@ pub mod binding {
     pub const IDX: u32 = 13;
     /// Output of the stress kernel.
     pub const OUT: u32 = 14;
+    /// Reference positions (collision).
+    pub const POS: u32 = 15;
+    /// Particles per collision cell, then the overflow count.
+    pub const CELL_COUNT: u32 = 16;
+    /// Particles of each collision cell.
+    pub const CELL_ITEMS: u32 = 17;
     /// Number of storage bindings.
-    pub const COUNT: usize = 15;
+    pub const COUNT: usize = 18;
 }
 
 use binding::*;
@@ -142,8 +148,51 @@ pub const HEALTH: Kernel = Kernel {
     bindings: &[(U, R), (V, R), (PARTIALS, W)],
 };
 
+/// Collision stage, pass 1: empty the cells.
+pub const COLLISION_CLEAR: Kernel = Kernel {
+    name: "collision_clear",
+    body: include_str!("../../../kernels/collision_clear.wgsl"),
+    bindings: &[(CELL_COUNT, W)],
+};
+
+/// Collision stage, pass 2: particles into cells.
+pub const COLLISION_BIN: Kernel = Kernel {
+    name: "collision_bin",
+    body: include_str!("../../../kernels/collision_bin.wgsl"),
+    bindings: &[(U, R), (POS, R), (CELL_COUNT, W), (CELL_ITEMS, W)],
+};
+
+/// Collision stage, pass 3: pin-ball forces.
+pub const COLLISION: Kernel = Kernel {
+    name: "collision",
+    body: include_str!("../../../kernels/collision.wgsl"),
+    bindings: &[
+        (U, R),
+        (V, R),
+        (ACC, W),
+        (NBR_A, R),
+        (NBR_B, R),
+        (INTACT, R),
+        (META, R),
+        (POS, R),
+        (CELL_COUNT, R),
+        (CELL_ITEMS, R),
+    ],
+};
+
 /// Every kernel (for validation).
-pub const ALL: &[Kernel] = &[BOND_SUMS, BOND_FORCE, RELAXATION, FRACTURE, INTEGRATE, STRESS, HEALTH];
+pub const ALL: &[Kernel] = &[
+    BOND_SUMS,
+    BOND_FORCE,
+    RELAXATION,
+    FRACTURE,
+    INTEGRATE,
+    STRESS,
+    HEALTH,
+    COLLISION_CLEAR,
+    COLLISION_BIN,
+    COLLISION,
+];
 
 /// Floats per entry of the stress kernel's output.
 pub const OUT_STRIDE: usize = 12;

@@ -38,6 +38,9 @@ enum K {
     Integrate,
     Stress,
     Health,
+    CollisionClear,
+    CollisionBin,
+    Collision,
 }
 
 struct Pipe {
@@ -77,6 +80,8 @@ pub struct GpuSolid {
     records: Vec<StepParams>,
     ops: Vec<Op>,
     fracture: bool,
+    /// Collision cells (None without collisions).
+    cells: Option<u32>,
     fail_drained: u32,
     fixed_damping: f64,
     adaptive: bool,
@@ -110,9 +115,6 @@ impl GpuSolid {
     /// case needs something this device or backend cannot do.
     pub fn new(ctx: Arc<GpuContext>, case: &Case, p: &SolidParticles, bc: &BoundarySetup) -> Result<Self, String> {
         let n = p.len();
-        if case.collision.is_some() {
-            return Err("the collision stage (<collisions>) has no GPU kernel yet: run this case with --backend cpu".into());
-        }
         if case.materials.len() > MAX_MATERIALS {
             return Err(format!(
                 "the GPU backend holds {MAX_MATERIALS} materials, the case defines {}",
@@ -171,7 +173,17 @@ impl GpuSolid {
             n: n as u32,
             uniform_k: p.material.iter().all(|&m| m == p.material[0]) as u32,
             pad: [0; 2],
+            grid: [0.0; 4],
+            grid_n: [0; 4],
         };
+        // Collision cells of size Dp over the case's domain.
+        let collision = case.collision.map(|c| {
+            let nx = ((case.pointmax[0] - case.pointmin[0]) / p.dp).ceil() as u32 + 1;
+            let nz = ((case.pointmax[1] - case.pointmin[1]) / p.dp).ceil() as u32 + 1;
+            scene.grid = [case.pointmin[0] as f32, case.pointmin[1] as f32, p.dp as f32, c.k as f32];
+            scene.grid_n = [nx, nz, nx * nz, params::CELL_CAP];
+            nx as u64 * nz as u64
+        });
         for s in 0..SLOTS {
             let x = reference_vector(s, p.dp);
             scene.slot[s] = [x[0] as f32, x[1] as f32, reference_length(s, p.dp) as f32, 0.0];
@@ -185,7 +197,9 @@ impl GpuSolid {
                 inv_mass: (1.0 / c.mass) as f32,
                 inv_2v: (0.5 / c.volume) as f32,
                 threshold: thr as f32,
-                pad: 0.0,
+                rho: case.materials[m].density as f32,
+                shear: case.materials[m].mu() as f32,
+                pad: [0.0; 3],
             };
         }
 
@@ -227,6 +241,11 @@ impl GpuSolid {
         buffers[binding::PARTIALS as usize] = Some(make("partials", 16 * (wg[0] * wg[1]) as u64));
         buffers[binding::STATE as usize] = Some(make("state", 32));
         buffers[binding::IDX as usize] = Some(make("idx", 4 * n as u64));
+        if let Some(cells) = collision {
+            buffers[binding::POS as usize] = Some(make("pos", n8));
+            buffers[binding::CELL_COUNT as usize] = Some(make("cell_count", 4 * (cells + 1)));
+            buffers[binding::CELL_ITEMS as usize] = Some(make("cell_items", 4 * params::CELL_CAP as u64 * cells));
+        }
         // Output chunk: as many particles as one binding holds.
         let chunk = n.min(((max_bind / (4 * OUT_STRIDE as u64)) as usize / 256 * 256).max(256));
         buffers[binding::OUT as usize] = Some(make("out", (4 * OUT_STRIDE * chunk) as u64));
@@ -258,6 +277,10 @@ impl GpuSolid {
         let ident: Vec<u32> = (0..n as u32).collect();
         q.write_buffer(buf(binding::IDX), 0, bytemuck::cast_slice(&ident));
         q.write_buffer(&scene_buf, 0, bytemuck::bytes_of(&scene));
+        if collision.is_some() {
+            let pos: Vec<[f32; 2]> = p.pos.iter().map(|x| [x[0] as f32, x[1] as f32]).collect();
+            q.write_buffer(buf(binding::POS), 0, bytemuck::cast_slice(&pos));
+        }
         for b in [
             binding::U,
             binding::U_COMP,
@@ -329,6 +352,11 @@ impl GpuSolid {
         if fracture {
             wanted.push((K::Fracture, kernels::FRACTURE));
         }
+        if collision.is_some() {
+            wanted.push((K::CollisionClear, kernels::COLLISION_CLEAR));
+            wanted.push((K::CollisionBin, kernels::COLLISION_BIN));
+            wanted.push((K::Collision, kernels::COLLISION));
+        }
         let scope = dev.push_error_scope(wgpu::ErrorFilter::Validation);
         let mut pipes = Vec::new();
         for (k, kernel) in wanted {
@@ -359,6 +387,7 @@ impl GpuSolid {
             records: Vec::new(),
             ops: Vec::new(),
             fracture,
+            cells: collision.map(|c| c as u32),
             fail_drained: 0,
             fixed_damping: 0.0,
             adaptive: false,
@@ -720,8 +749,15 @@ impl SolidBackend for GpuSolid {
         bytemuck::cast_slice::<u8, f32>(&b[0])[0] as f64
     }
 
-    fn collide(&mut self, _dt: f64) {
-        // GpuSolid::new refuses cases with collisions.
+    fn collide(&mut self, dt: f64) {
+        let Some(cells) = self.cells else { return };
+        let total = (cells + 1).div_ceil(WORKGROUP);
+        let wx = total.min(self.ctx.limits.max_compute_workgroups_per_dimension);
+        let rec = self.plain();
+        self.push(K::CollisionClear, rec, [wx, total.div_ceil(wx)], false);
+        self.push(K::CollisionBin, rec, self.wg, false);
+        let rec = StepParams { dt: dt as f32, ..rec };
+        self.push(K::Collision, rec, self.wg, false);
     }
 
     fn fracture(&mut self) {
@@ -815,6 +851,18 @@ impl SolidBackend for GpuSolid {
         let partials = self.buf(binding::PARTIALS).clone();
         let size = 16 * (self.wg[0] * self.wg[1]) as u64;
         let b = self.submit(&[(&partials, 0, size)]);
+        if let Some(cells) = self.cells {
+            let counts = self.buf(binding::CELL_COUNT).clone();
+            let o = self.submit(&[(&counts, 4 * cells as u64, 4)]);
+            let over = bytemuck::cast_slice::<u8, u32>(&o[0])[0];
+            if over > 0 {
+                if let Ok(mut slot) = self.ctx.error.lock() {
+                    slot.get_or_insert_with(|| {
+                        format!("{over} collision cells held more than {} particles: bodies interpenetrate (time step too large for the impact speed, or K of <collisions> too small)", params::CELL_CAP)
+                    });
+                }
+            }
+        }
         let mut h = Health::default();
         let mut best = 0u32;
         for p in bytemuck::cast_slice::<u8, [u32; 4]>(&b[0]) {

@@ -53,8 +53,10 @@ pub struct StepParams {
     pub count: u32,
     /// First entry of the stress kernel's list.
     pub base: u32,
+    /// Time step of the collision force (Eq. 27) \[s\].
+    pub dt: f32,
     /// Padding.
-    pub pad: [u32; 2],
+    pub pad: u32,
     /// Group values.
     pub groups: [GroupRow; MAX_GROUPS],
     /// Padding to 1024 bytes.
@@ -83,8 +85,12 @@ pub struct MaterialRow {
     pub inv_2v: f32,
     /// sigma_1 at failure \[Pa\] (infinite without fracture).
     pub threshold: f32,
-    /// Padding.
-    pub pad: f32,
+    /// Density \[kg/m^3\].
+    pub rho: f32,
+    /// Shear modulus \[Pa\].
+    pub shear: f32,
+    /// Padding to 48 bytes.
+    pub pad: [f32; 3],
 }
 
 /// Scene constants (WGSL `Scene`).
@@ -101,7 +107,14 @@ pub struct SceneParams {
     pub uniform_k: u32,
     /// Padding.
     pub pad: [u32; 2],
+    /// Collision grid origin (x, z), cell size, K of Eq. 26.
+    pub grid: [f32; 4],
+    /// Collision cells in x, in z, in all, and the capacity of a cell.
+    pub grid_n: [u32; 4],
 }
+
+/// Particles one collision cell holds (`CELL_CAP` in common.wgsl).
+pub const CELL_CAP: u32 = 8;
 
 /// Bytes of one `StepParams` record (a multiple of every device's uniform
 /// offset alignment, 256 at most).
@@ -109,5 +122,5 @@ pub const STEP_BYTES: u64 = 1024;
 
 const _: () = assert!(std::mem::size_of::<GroupRow>() == 32);
 const _: () = assert!(std::mem::size_of::<StepParams>() == STEP_BYTES as usize);
-const _: () = assert!(std::mem::size_of::<MaterialRow>() == 32);
-const _: () = assert!(std::mem::size_of::<SceneParams>() == 128 + 32 * MAX_MATERIALS + 16);
+const _: () = assert!(std::mem::size_of::<MaterialRow>() == 48);
+const _: () = assert!(std::mem::size_of::<SceneParams>() == 128 + 48 * MAX_MATERIALS + 48);

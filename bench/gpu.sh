@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# One short call on a machine with a real GPU: parity, whole-case agreement
+# and the CPU/GPU benchmark ladder, all printed (and copied under $OUT when set).
+#
+#   bench/gpu.sh prepare    # here: build, strip and stage the binaries in bench/bin
+#   bench/gpu.sh            # on the GPU machine (cargo may be offline there)
+#
+# The GPU machine of the device tool reaches no registry, so the binaries are
+# built here and carried (run's carry: ["bench/bin"]). Environment:
+#   SIZES (default 10000,100000,1000000,4000000), SECONDS_PER (2), THREADS (all cores),
+#   CASE_D_DP (6.25e-5: 10^6 particles), SKIP_CASE_D=1 to leave it out.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+bin=bench/bin
+
+if [ "${1:-}" = prepare ]; then
+    set -e
+    cargo build --release --workspace --quiet
+    cargo test --release --test gpu_parity --no-run --quiet 2>/dev/null
+    rm -rf "$bin" && mkdir -p "$bin"
+    for b in gencase lpmsph-solver lpmsph-bench lpmsph-sif; do cp target/release/$b "$bin/"; done
+    t=$(ls -t target/release/deps/gpu_parity-* | grep -v '\.d$' | head -1)
+    cp "$t" "$bin/gpu_parity"
+    strip "$bin"/*
+    du -sh "$bin"
+    exit 0
+fi
+
+[ -x "$bin/lpmsph-solver" ] || { echo "bench/gpu.sh: $bin is empty: run 'bench/gpu.sh prepare' first and carry bench/bin" >&2; exit 1; }
+out=${OUT:-/tmp/lpmsph-gpu}
+mkdir -p "$out"
+log="$out/gpu.log"
+exec > >(tee "$log") 2>&1
+threads=${THREADS:-$(nproc)}
+echo "== machine: $(date -u +%FT%TZ), $(nproc) cores"
+nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.max.mem --format=csv 2>/dev/null || true
+
+echo "== parity: every kernel against its CPU f32 twin"
+"$bin/gpu_parity" --test-threads 1 2>&1 | grep -E "^test |test result"
+
+echo "== whole cases at CI size, GPU against CPU"
+work=$(mktemp -d)
+k_last() { "$bin/lpmsph-sif" "$1" --case "$2" --last 2>&1 | grep -o 'K_I = [0-9.e+-]*' | head -1; }
+gen_run() { # case vars... -> runs cpu and gpu
+    local name=$1 case=$2; shift 2
+    "$bin/gencase" "$case" "$work/$name" --quiet "$@" || return 1
+    for be in cpu gpu; do
+        /usr/bin/time -f "$name $be: %e s wall" "$bin/lpmsph-solver" "$work/$name" --out "$work/$name/$be" --backend $be --threads "$threads" --quiet || echo "$name $be: FAILED"
+        grep -E "^(backend|steps|wall_s|bond_updates_per_s|failed_particles|first_fracture)" "$work/$name/$be/Run.summary" | tr '\n' ' '; echo
+    done
+}
+gen_run caseA xml_cases/A_edge_crack_sif/CaseA_RB_Def.xml --var dp=5e-5
+echo "case A K_I: cpu $(k_last "$work/caseA/cpu" "$work/caseA"), gpu $(k_last "$work/caseA/gpu" "$work/caseA")"
+gen_run caseC xml_cases/C_dynamic_sif/CaseC_step_Def.xml
+echo "case C K_I at the end: cpu $(k_last "$work/caseC/cpu" "$work/caseC"), gpu $(k_last "$work/caseC/gpu" "$work/caseC")"
+gen_run caseD xml_cases/D_crack_branching/CaseD_Def.xml --var dp=5e-4
+
+echo "== benchmark ladder (CPU $threads threads and GPU, same run)"
+"$bin/lpmsph-bench" --sizes "${SIZES:-10000,100000,1000000,4000000}" --backends cpu,gpu --threads "$threads" \
+    --seconds "${SECONDS_PER:-2}" --fracture --bandwidth "${BANDWIDTH:-3.35e12}"
+
+if [ -z "${SKIP_CASE_D:-}" ]; then
+    dp=${CASE_D_DP:-6.25e-5}
+    echo "== case D at Dp = $dp m on the GPU (outputs every 5 us)"
+    sed 's/key="TimeOut" value="[^"]*"/key="TimeOut" value="5e-6"/' xml_cases/D_crack_branching/CaseD_Def.xml > "$work/CaseD_fine.xml"
+    cp xml_cases/D_crack_branching/reference.csv "$work/" 2>/dev/null || true
+    "$bin/gencase" "$work/CaseD_fine.xml" "$work/caseDfine" --var dp="$dp" --quiet
+    /usr/bin/time -f "case D dp=$dp gpu: %e s wall" "$bin/lpmsph-solver" "$work/caseDfine" --backend gpu --quiet
+    grep -E "^(backend|particles|steps|wall_s|bond_updates_per_s|failed_particles|first_fracture)" "$work/caseDfine/Run.summary"
+fi
+rm -rf "$work"
+echo "== done; log in $log"
