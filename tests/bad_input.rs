@@ -479,3 +479,50 @@ fn unwritable_output() {
     assert_says(&line, &[&vtu.display().to_string(), "cannot write"]);
     assert!(!dir.join("case.xml").exists(), "a stale case.xml survived a failed gencase");
 }
+
+/// Runs the solver with extra arguments and environment; expects a clean failure.
+fn solver_fails_with(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> String {
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_lpmsph-solver"));
+    c.arg(dir).arg("--quiet").args(args);
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    let line = one_line_error(&c.output().expect("solver runs"), "lpmsph-solver");
+    assert!(!dir.join("Run.summary").exists(), "the solver left a Run.summary behind");
+    line
+}
+
+#[test]
+fn gpu_backend_choices_fail_clearly() {
+    let (dir, _) = good_casedir("gpu_choices");
+    let line = solver_fails_with(&dir, &["--backend", "gpu", "--precision", "f64"], &[]);
+    assert_says(&line, &["--precision f64", "CPU only", "--backend cpu"]);
+    let line = solver_fails_with(&dir, &["--backend", "gpu"], &[("WGPU_BACKEND", "vulkan,bogus")]);
+    assert_says(
+        &line,
+        &[
+            "--backend gpu",
+            "WGPU_BACKEND='vulkan,bogus'",
+            "unknown backend 'bogus'",
+            "vulkan, metal, dx12, gl",
+        ],
+    );
+    let line = solver_fails_with(&dir, &["--backend", "gpu"], &[("WGPU_ADAPTER_NAME", "no-such-gpu-9000")]);
+    assert_says(&line, &["--backend gpu", "WGPU_ADAPTER_NAME='no-such-gpu-9000'"]);
+    // auto falls back to the CPU with the same environment, and says so in the log.
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_lpmsph-solver"));
+    let out = c
+        .arg(&dir)
+        .args(["--backend", "auto", "--threads", "1"])
+        .env("WGPU_BACKEND", "bogus")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "auto must fall back to the CPU: {err}");
+    assert!(
+        err.contains("backend auto: WGPU_BACKEND='bogus'") && err.contains("running on the CPU"),
+        "{err}"
+    );
+    let summary = std::fs::read_to_string(dir.join("Run.summary")).unwrap();
+    assert!(summary.contains("backend cpu f32"), "{summary}");
+}

@@ -131,6 +131,7 @@ fn bond_sums_match() {
     gpu.bond_sums();
     let (a, b) = (cpu.raw_state(), gpu.raw_state());
     let d = rel_diff(&a.ts, &b.ts);
+    println!("bond_sums: T S differ by {d:.2e} of the largest");
     assert!(d < 1e-5, "T S differ by {d:e} of the largest");
     assert!(a.ts.iter().any(|x| x[0] != 0.0), "the scene has non-zero sums");
 }
@@ -146,6 +147,11 @@ fn bond_force_with_loads_gravity_damping_and_reductions_match() {
     let (rc, rg) = (cpu.bond_force(&fi), gpu.bond_force(&fi));
     let (a, b) = (cpu.raw_state(), gpu.raw_state());
     let d = rel_diff(&a.acc, &b.acc);
+    println!(
+        "bond_force: accelerations differ by {d:.2e} of the largest; u.F {:.2e}, residual^2 {:.2e} relative",
+        rg.u_dot_f / rc.u_dot_f - 1.0,
+        rg.residual2 / rc.residual2 - 1.0
+    );
     assert!(d < 1e-5, "accelerations differ by {d:e} of the largest");
     for (name, x, y) in [
         ("u.F", rc.u_dot_f, rg.u_dot_f),
@@ -171,6 +177,10 @@ fn adaptive_damping_matches() {
         s.bond_force(&fi);
     }
     let (a, b) = (cpu.damping(), gpu.damping());
+    println!(
+        "relaxation: adaptive damping cpu {a:.6e}, gpu {b:.6e} ({:.2e} relative)",
+        b / a - 1.0
+    );
     assert!(a > 10.0 && (a - b).abs() <= 1e-4 * a, "adaptive damping cpu {a:e} gpu {b:e}");
     let d = rel_diff(&cpu.raw_state().acc, &gpu.raw_state().acc);
     assert!(d < 1e-5, "accelerations with adaptive damping differ by {d:e}");
@@ -198,6 +208,7 @@ fn integrate_with_constraints_matches() {
     }
     let (a, b) = (cpu.raw_state(), gpu.raw_state());
     let (du, dv) = (rel_diff(&a.u, &b.u), rel_diff(&a.v, &b.v));
+    println!("integrate: after 20 steps u differs by {du:.2e}, v by {dv:.2e} of the largest");
     assert!(du < 1e-6 && dv < 1e-6, "u differs by {du:e}, v by {dv:e}");
     // The driven edge moves at -0.5 m/s in x; the fixed bottom has v_z = 0.
     let left = &bc.members[2];
@@ -220,6 +231,12 @@ fn stress_energies_samples_and_internal_forces_match() {
         .zip(&fb.stress)
         .flat_map(|(x, y)| (0..3).map(move |k| (x[k] - y[k]).abs()))
         .fold(0.0, f64::max);
+    println!(
+        "stress: differs by {:.2e} of the largest; strain energy {:.2e}, kinetic {:.2e} relative",
+        d / scale,
+        eb.strain / ea.strain - 1.0,
+        eb.kinetic / ea.kinetic - 1.0
+    );
     assert!(d < 1e-5 * scale, "stress differs by {:e} of the largest", d / scale);
     assert!(
         (ea.strain - eb.strain).abs() < 1e-5 * ea.strain,
@@ -279,6 +296,12 @@ fn fracture_breaks_the_same_particles() {
     let only_b: Vec<_> = fb.iter().filter(|e| !fa.contains(e) && !near(e.1)).collect();
     assert!(only_a.is_empty() && only_b.is_empty(), "cpu only {only_a:?}, gpu only {only_b:?}");
     assert!(fa.iter().all(|e| e.0 == 3), "failures carry the step");
+    println!(
+        "fracture: {} particles failed on the CPU, {} on the GPU, {} differ",
+        fa.len(),
+        fb.len(),
+        only_a.len() + only_b.len()
+    );
     let (ma, mb) = (cpu.raw_state().intact, gpu.raw_state().intact);
     assert_eq!(ma, mb, "intact masks after the fracture stage");
     assert!(gpu.take_failures().is_empty(), "failures are reported once");
@@ -356,4 +379,36 @@ fn collision_matches_on_overlapping_blocks() {
     assert!(gpu.fault().is_none(), "no cell overflow");
     let _ = gpu.health();
     assert!(gpu.fault().is_none(), "no cell overflow after the health check");
+}
+
+#[test]
+fn only_the_kernels_a_case_needs_are_built() {
+    let Some(ctx) = gpu() else { return };
+    let build = |file: &str| -> Vec<&'static str> {
+        let text = std::fs::read_to_string(format!("{}/xml_cases/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        let case = parse_case(&text, file, Path::new("."), &[("dp".into(), "2e-3".into())]).unwrap();
+        let p = build_particles(&case).unwrap();
+        let bc = BoundarySetup::new(&case, &p).unwrap();
+        let mut k = GpuSolid::new(ctx.clone(), &case, &p, &bc).unwrap().built_kernels();
+        k.sort_unstable();
+        k
+    };
+    let core = ["bond_force", "bond_sums", "health", "integrate", "stress"];
+    // Pure elastic dynamics (P-wave): the core only.
+    assert_eq!(build("p_wave/PWave_Def.xml"), core);
+    // Static with dynamic relaxation: + relaxation.
+    let mut want = core.to_vec();
+    want.push("relaxation");
+    want.sort_unstable();
+    assert_eq!(build("uniaxial_tension/Uniaxial_Def.xml"), want);
+    // Fracture: + fracture (and the check compiled into bond_force).
+    let mut want = core.to_vec();
+    want.push("fracture");
+    want.sort_unstable();
+    assert_eq!(build("D_crack_branching/CaseD_Def.xml"), want);
+    // Collisions: + the three collision passes.
+    let mut want = core.to_vec();
+    want.extend(["collision", "collision_bin", "collision_clear"]);
+    want.sort_unstable();
+    assert_eq!(build("collision_blocks/Blocks_Def.xml"), want);
 }

@@ -8,8 +8,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 have_vulkan() {
-    ls /usr/share/vulkan/icd.d/*.json /etc/vulkan/icd.d/*.json >/dev/null 2>&1 &&
-        { ldconfig -p 2>/dev/null | grep -q 'libvulkan\.so\.1'; }
+    # A Vulkan driver manifest and the loader library.
+    compgen -G '/usr/share/vulkan/icd.d/*.json' >/dev/null || compgen -G '/etc/vulkan/icd.d/*.json' >/dev/null || return 1
+    compgen -G '/usr/lib/*/libvulkan.so.1' >/dev/null || compgen -G '/usr/lib/libvulkan.so.1' >/dev/null ||
+        compgen -G '/usr/lib64/libvulkan.so.1' >/dev/null
 }
 
 if [ -z "${LPMSPH_SKIP_GPU:-}" ] && ! have_vulkan; then

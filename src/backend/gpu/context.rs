@@ -97,6 +97,26 @@ pub fn backends_from_env() -> Result<wgpu::Backends, String> {
     Ok(b)
 }
 
+/// Mesa's Vulkan drivers probe Wayland while enumerating and, in a headless
+/// batch job without `XDG_RUNTIME_DIR`, libwayland prints
+/// "error: XDG_RUNTIME_DIR is invalid or not set" to stderr, which looks like
+/// a failure of ours. Point it at a private empty directory instead (only when
+/// unset; nothing is ever written there).
+fn headless_runtime_dir() {
+    #[cfg(target_os = "linux")]
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        use std::os::unix::fs::{DirBuilderExt, PermissionsExt};
+        let dir = std::env::temp_dir().join("lpmsph-runtime");
+        let ok = std::fs::DirBuilder::new().recursive(true).mode(0o700).create(&dir).is_ok()
+            && std::fs::metadata(&dir)
+                .map(|m| m.permissions().mode() & 0o777 == 0o700)
+                .unwrap_or(false);
+        if ok {
+            std::env::set_var("XDG_RUNTIME_DIR", &dir);
+        }
+    }
+}
+
 fn rank(t: wgpu::DeviceType) -> u8 {
     match t {
         wgpu::DeviceType::DiscreteGpu => 0,
@@ -118,6 +138,7 @@ pub fn open() -> Result<GpuContext, String> {
 /// backend would run 10-25x slower there than on the CPU backend.
 pub fn open_with(software: bool) -> Result<GpuContext, String> {
     let backends = backends_from_env()?;
+    headless_runtime_dir();
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
     desc.backends = backends;
     let instance = wgpu::Instance::new(desc);

@@ -28,6 +28,8 @@ use std::sync::Arc;
 
 /// Records (queued calls) per submission.
 const MAX_RECORDS: usize = 2048;
+/// Particles per chunk of the output (stress) kernel: 12 MiB of output buffer.
+const OUT_CHUNK: usize = 262_144;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum K {
@@ -41,6 +43,23 @@ enum K {
     CollisionClear,
     CollisionBin,
     Collision,
+}
+
+impl K {
+    fn kernel(self) -> Kernel {
+        match self {
+            K::BondSums => kernels::BOND_SUMS,
+            K::BondForce => kernels::BOND_FORCE,
+            K::Relaxation => kernels::RELAXATION,
+            K::Fracture => kernels::FRACTURE,
+            K::Integrate => kernels::INTEGRATE,
+            K::Stress => kernels::STRESS,
+            K::Health => kernels::HEALTH,
+            K::CollisionClear => kernels::COLLISION_CLEAR,
+            K::CollisionBin => kernels::COLLISION_BIN,
+            K::Collision => kernels::COLLISION,
+        }
+    }
 }
 
 struct Pipe {
@@ -247,7 +266,9 @@ impl GpuSolid {
             buffers[binding::CELL_ITEMS as usize] = Some(make("cell_items", 4 * params::CELL_CAP as u64 * cells));
         }
         // Output chunk: as many particles as one binding holds.
-        let chunk = n.min(((max_bind / (4 * OUT_STRIDE as u64)) as usize / 256 * 256).max(256));
+        let chunk = n
+            .min(OUT_CHUNK)
+            .min(((max_bind / (4 * OUT_STRIDE as u64)) as usize / 256 * 256).max(256));
         buffers[binding::OUT as usize] = Some(make("out", (4 * OUT_STRIDE * chunk) as u64));
         let sel_capacity = 256;
         let sel_idx = make("sel_idx", 4 * sel_capacity as u64);
@@ -409,6 +430,11 @@ impl GpuSolid {
     /// True when empty.
     pub fn is_empty(&self) -> bool {
         self.n == 0
+    }
+
+    /// Names of the kernels built for this case (stage file names).
+    pub fn built_kernels(&self) -> Vec<&'static str> {
+        self.pipes.iter().map(|(k, _)| k.kernel().name).collect()
     }
 
     /// The context this solid runs on.
