@@ -8,7 +8,7 @@
 # The GPU machine of the device tool reaches no registry, so the binaries are
 # built here and carried (run's carry: ["bench/bin"]). Environment:
 #   SIZES (default 10000,100000,1000000,4000000), SECONDS_PER (2), THREADS (all cores),
-#   CASE_D_DP (6.25e-5: 10^6 particles), SKIP_CASE_D=1 to leave it out.
+#   CASE_A_DP (5e-5), CASE_D_DP (6.25e-5: 10^6 particles), SKIP_CASE_D=1 to leave it out.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 bin=bench/bin
@@ -49,7 +49,7 @@ gen_run() { # case vars... -> runs cpu and gpu
         grep -E "^(backend|steps|wall_s|bond_updates_per_s|failed_particles|first_fracture)" "$work/$name/$be/Run.summary" | tr '\n' ' '; echo
     done
 }
-gen_run caseA xml_cases/A_edge_crack_sif/CaseA_RB_Def.xml --var dp=5e-5
+gen_run caseA xml_cases/A_edge_crack_sif/CaseA_RB_Def.xml --var dp="${CASE_A_DP:-5e-5}"
 echo "case A K_I: cpu $(k_last "$work/caseA/cpu" "$work/caseA"), gpu $(k_last "$work/caseA/gpu" "$work/caseA")"
 gen_run caseC xml_cases/C_dynamic_sif/CaseC_step_Def.xml
 echo "case C K_I at the end: cpu $(k_last "$work/caseC/cpu" "$work/caseC"), gpu $(k_last "$work/caseC/gpu" "$work/caseC")"

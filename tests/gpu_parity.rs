@@ -30,6 +30,18 @@ fn gpu() -> Option<Arc<GpuContext>> {
     }
 }
 
+/// Text of a case under xml_cases/ (from the source tree, or from the current
+/// directory when the test binary runs elsewhere, as bench/gpu.sh does).
+fn case_text(rel: &str) -> String {
+    let built = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("xml_cases").join(rel);
+    let path = if built.exists() {
+        built
+    } else {
+        std::path::PathBuf::from("xml_cases").join(rel)
+    };
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
 /// Deterministic pseudo-random numbers in [-1, 1).
 struct Lcg(u64);
 impl Lcg {
@@ -337,7 +349,7 @@ fn health_finds_the_fastest_and_the_first_non_finite_particle() {
 #[test]
 fn collision_matches_on_overlapping_blocks() {
     let Some(ctx) = gpu() else { return };
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/xml_cases/collision_blocks/Blocks_Def.xml")).unwrap();
+    let text = case_text("collision_blocks/Blocks_Def.xml");
     let case = parse_case(&text, "Blocks_Def.xml", Path::new("."), &[]).unwrap();
     let p = build_particles(&case).unwrap();
     let bc = BoundarySetup::new(&case, &p).unwrap();
@@ -385,7 +397,7 @@ fn collision_matches_on_overlapping_blocks() {
 fn only_the_kernels_a_case_needs_are_built() {
     let Some(ctx) = gpu() else { return };
     let build = |file: &str| -> Vec<&'static str> {
-        let text = std::fs::read_to_string(format!("{}/xml_cases/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        let text = case_text(file);
         let case = parse_case(&text, file, Path::new("."), &[("dp".into(), "2e-3".into())]).unwrap();
         let p = build_particles(&case).unwrap();
         let bc = BoundarySetup::new(&case, &p).unwrap();
