@@ -23,8 +23,6 @@ override FRACTURE: bool = false;
 @group(0) @binding(11) var<storage, read_write> partials: array<vec4<f32>>;
 @group(0) @binding(12) var<storage, read> state: array<vec4<f32>>;
 
-var<workgroup> red: array<vec4<f32>, WG>;
-
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>,
         @builtin(local_invocation_index) lid: u32, @builtin(workgroup_id) wid: vec3<u32>) {
@@ -101,16 +99,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     }
     // Workgroup tree reduction (uniform control flow: every invocation gets here).
     if ((prm.flags & FLAG_REDUCE) != 0u) {
-        red[lid] = r;
-        workgroupBarrier();
-        for (var s = WG / 2u; s > 0u; s = s / 2u) {
-            if (lid < s) {
-                red[lid] += red[lid + s];
-            }
-            workgroupBarrier();
-        }
+        let sum = workgroup_sum(lid, r);
         if (lid == 0u) {
-            partials[wid.x + wid.y * nwg.x] = red[0];
+            partials[wid.x + wid.y * nwg.x] = sum;
         }
     }
 }

@@ -136,6 +136,23 @@ fn non_finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
 }
 
+var<workgroup> wg_sum: array<vec4<f32>, WG>;
+
+// Sum of r over the workgroup by a tree in workgroup memory. It has
+// barriers: every invocation of the workgroup must call it (uniform control
+// flow).
+fn workgroup_sum(lid: u32, r: vec4<f32>) -> vec4<f32> {
+    wg_sum[lid] = r;
+    workgroupBarrier();
+    for (var s = WG / 2u; s > 0u; s = s / 2u) {
+        if (lid < s) {
+            wg_sum[lid] += wg_sum[lid + s];
+        }
+        workgroupBarrier();
+    }
+    return wg_sum[0];
+}
+
 // Linear invocation index of a 2D dispatch (x: 65535 workgroups at most).
 fn linear_index(gid: vec3<u32>, nwg: vec3<u32>) -> u32 {
     return gid.x + gid.y * nwg.x * WG;

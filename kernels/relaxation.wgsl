@@ -8,24 +8,14 @@
 @group(0) @binding(11) var<storage, read> partials: array<vec4<f32>>;
 @group(0) @binding(12) var<storage, read_write> state: array<vec4<f32>>;
 
-var<workgroup> red: array<vec4<f32>, WG>;
-
 @compute @workgroup_size(256)
 fn main(@builtin(local_invocation_index) lid: u32) {
     var r = vec4<f32>(0.0, 0.0, 0.0, 0.0);
     for (var k = lid; k < prm.count; k += WG) {
         r += partials[k];
     }
-    red[lid] = r;
-    workgroupBarrier();
-    for (var s = WG / 2u; s > 0u; s = s / 2u) {
-        if (lid < s) {
-            red[lid] += red[lid + s];
-        }
-        workgroupBarrier();
-    }
+    let sums = workgroup_sum(lid, r);
     if (lid == 0u) {
-        let sums = red[0];
         state[1] = sums;
         if ((prm.flags & FLAG_ADAPTIVE) != 0u && sums.y > 0.0) {
             let w2 = max(-sums.x / sums.y, 0.0);

@@ -364,21 +364,18 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
     }
 
     fn bond_force(&mut self, input: &ForceInput) -> ForceReductions {
-        match input.damping {
-            Damping::Adaptive { initial, .. } => {
-                self.adaptive_damping.get_or_insert(initial);
+        let (c, adaptive) = match input.damping {
+            Damping::Adaptive { initial, .. } => (*self.adaptive_damping.get_or_insert(initial), true),
+            Damping::Fixed(c) => {
+                self.fixed_damping = c;
+                (c, false)
             }
-            Damping::Fixed(c) => self.fixed_damping = c,
-        }
+        };
         let mut acc = std::mem::take(&mut self.acc);
         let fracture = !self.threshold.is_empty();
         let this = &*self;
         let loads: Vec<[R; 2]> = input.loads.iter().map(|f| r2(*f)).collect();
         let g: [R; 2] = r2(input.gravity);
-        let (c, adaptive) = match input.damping {
-            Damping::Fixed(c) => (c, false),
-            Damping::Adaptive { initial, .. } => (self.adaptive_damping.unwrap_or(initial), true),
-        };
         let c = R::from_f64(c);
         let want = input.reductions || adaptive;
         let (red, failed) = acc

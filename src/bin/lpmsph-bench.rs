@@ -175,7 +175,7 @@ fn measure_cpu<R: lpmsph::model::real::Real>(text: &str, threads: usize, seconds
         let (steps, wall, cpu_use) = time_steps(&mut s, &case, &bc, seconds, fracture, threads);
         Row {
             particles: p.len(),
-            particle_bonds: p.intact.iter().map(|m| m.count_ones() as usize).sum(),
+            particle_bonds: p.particle_bond_count(),
             steps,
             wall,
             cpu_use,
@@ -193,7 +193,7 @@ fn measure_gpu(ctx: &Arc<GpuContext>, text: &str, seconds: f64, fracture: bool) 
     }
     Ok(Row {
         particles: p.len(),
-        particle_bonds: p.intact.iter().map(|m| m.count_ones() as usize).sum(),
+        particle_bonds: p.particle_bond_count(),
         steps,
         wall,
         cpu_use,

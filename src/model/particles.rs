@@ -44,7 +44,12 @@ impl SolidParticles {
     }
     /// Number of intact bonds (each counted once).
     pub fn intact_bond_count(&self) -> usize {
-        self.intact.iter().map(|m| m.count_ones() as usize).sum::<usize>() / 2
+        self.particle_bond_count() / 2
+    }
+    /// Intact particle-bond pairs: each bond counted from both of its
+    /// particles (the unit of the "particle-bond updates" throughput).
+    pub fn particle_bond_count(&self) -> usize {
+        self.intact.iter().map(|m| m.count_ones() as usize).sum()
     }
     /// Breaks the bond in slot `s` of particle `i` (and its twin in the
     /// neighbour). Breaking is irreversible; returns false if it was already broken.

@@ -240,7 +240,7 @@ fn run_with<B: SolidBackend>(
     if dt > dt_crit {
         log::warn!("the forced time step Dt = {dt:e} s exceeds the stable bound {dt_crit:e} s: expect the health checks to stop the run");
     }
-    let particle_bonds: usize = p.intact.iter().map(|m| m.count_ones() as usize).sum();
+    let particle_bonds = p.particle_bond_count();
 
     let mut writer = RunWriter::new(&opts.out_dir).map_err(|e| format!("{}: cannot prepare outputs: {e}", opts.out_dir.display()))?;
     // Probes: nearest particle of each point.

@@ -99,6 +99,9 @@ pub struct GpuSolid {
     records: Vec<StepParams>,
     ops: Vec<Op>,
     fracture: bool,
+    /// Failure-log count read by the last health check, valid until the next
+    /// queued call.
+    fail_count: Option<u32>,
     /// Collision cells (None without collisions).
     cells: Option<u32>,
     fail_drained: u32,
@@ -382,8 +385,7 @@ impl GpuSolid {
         let mut pipes = Vec::new();
         for (k, kernel) in wanted {
             let constants: &[(&str, f64)] = if k == K::BondForce && fracture { &[("FRACTURE", 1.0)] } else { &[] };
-            let pipe = build_pipe(dev, &kernel, constants, &bg1_layout, &buffers, None)?;
-            pipes.push((k, pipe));
+            pipes.push((k, build_pipe(dev, &kernel, constants, &bg1_layout, &buffers)));
         }
         let stress_layout = &pipes.iter().find(|(k, _)| *k == K::Stress).expect("built").1.layout;
         let sel_bg = stress_bind_group(dev, stress_layout, &buffers, &sel_idx, &sel_out);
@@ -408,6 +410,7 @@ impl GpuSolid {
             records: Vec::new(),
             ops: Vec::new(),
             fracture,
+            fail_count: None,
             cells: collision.map(|c| c as u32),
             fail_drained: 0,
             fixed_damping: 0.0,
@@ -447,6 +450,7 @@ impl GpuSolid {
     }
 
     fn push(&mut self, kernel: K, rec: StepParams, wg: [u32; 2], selection: bool) {
+        self.fail_count = None;
         if self.records.len() == MAX_RECORDS {
             self.submit(&[]);
         }
@@ -457,10 +461,6 @@ impl GpuSolid {
             wg,
             selection,
         });
-    }
-
-    fn plain(&self) -> StepParams {
-        StepParams::default()
     }
 
     /// Submits the queued calls, then copies `reads` (buffer, offset, bytes)
@@ -583,17 +583,12 @@ impl GpuSolid {
         self.ctx.queue.write_buffer(&self.sel_idx, 0, bytemuck::cast_slice(&list));
         let rec = StepParams {
             count: list.len() as u32,
-            ..self.plain()
+            ..StepParams::default()
         };
         self.push(K::Stress, rec, [(list.len() as u32).div_ceil(WORKGROUP), 1], true);
         let out = self.sel_out.clone();
         let bytes = self.submit(&[(&out, 0, (4 * OUT_STRIDE * list.len()) as u64)]);
         bytemuck::cast_slice::<u8, [f32; OUT_STRIDE]>(&bytes[0]).to_vec()
-    }
-
-    /// Takes the first wgpu error reported (validation, device loss, readback).
-    pub fn take_error(&self) -> Option<String> {
-        self.ctx.take_error()
     }
 }
 
@@ -629,8 +624,7 @@ fn build_pipe(
     constants: &[(&str, f64)],
     bg1_layout: &wgpu::BindGroupLayout,
     buffers: &[Option<wgpu::Buffer>],
-    _label: Option<&str>,
-) -> Result<Pipe, String> {
+) -> Pipe {
     let module = dev.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(kernel.name),
         source: wgpu::ShaderSource::Wgsl(kernel.source().into()),
@@ -678,8 +672,7 @@ fn build_pipe(
             binding: b,
             resource: buffers[b as usize]
                 .as_ref()
-                .ok_or_else(|| format!("kernel {}: binding {b} has no buffer", kernel.name))
-                .expect("every binding is allocated")
+                .unwrap_or_else(|| panic!("kernel {}: binding {b} has no buffer", kernel.name))
                 .as_entire_binding(),
         })
         .collect();
@@ -688,7 +681,7 @@ fn build_pipe(
         layout: &layout,
         entries: &bentries,
     });
-    Ok(Pipe { pipeline, layout, bg0 })
+    Pipe { pipeline, layout, bg0 }
 }
 
 impl SolidBackend for GpuSolid {
@@ -697,7 +690,7 @@ impl SolidBackend for GpuSolid {
     }
 
     fn bond_sums(&mut self) {
-        let rec = self.plain();
+        let rec = StepParams::default();
         self.push(K::BondSums, rec, self.wg, false);
     }
 
@@ -732,7 +725,7 @@ impl SolidBackend for GpuSolid {
             step: input.step as u32,
             flags,
             groups: groups_of(&input.loads, &input.masks, &[]),
-            ..self.plain()
+            ..StepParams::default()
         };
         self.push(K::BondForce, rec, self.wg, false);
         if reduce {
@@ -740,15 +733,14 @@ impl SolidBackend for GpuSolid {
                 // Reductions asked for by a case without relaxation (checks):
                 // build the kernel on first use.
                 let layout = &self.bg1_layout;
-                let pipe =
-                    build_pipe(&self.ctx.device, &kernels::RELAXATION, &[], layout, &self.buffers, None).expect("relaxation kernel builds");
+                let pipe = build_pipe(&self.ctx.device, &kernels::RELAXATION, &[], layout, &self.buffers);
                 self.pipes.push((K::Relaxation, pipe));
             }
             let rec = StepParams {
                 damping_max: adaptive_max.unwrap_or(0.0) as f32,
                 flags,
                 count: self.wg[0] * self.wg[1],
-                ..self.plain()
+                ..StepParams::default()
             };
             self.push(K::Relaxation, rec, [1, 1], false);
         }
@@ -779,7 +771,7 @@ impl SolidBackend for GpuSolid {
         let Some(cells) = self.cells else { return };
         let total = (cells + 1).div_ceil(WORKGROUP);
         let wx = total.min(self.ctx.limits.max_compute_workgroups_per_dimension);
-        let rec = self.plain();
+        let rec = StepParams::default();
         self.push(K::CollisionClear, rec, [wx, total.div_ceil(wx)], false);
         self.push(K::CollisionBin, rec, self.wg, false);
         let rec = StepParams { dt: dt as f32, ..rec };
@@ -788,7 +780,7 @@ impl SolidBackend for GpuSolid {
 
     fn fracture(&mut self) {
         if self.fracture {
-            let rec = self.plain();
+            let rec = StepParams::default();
             self.push(K::Fracture, rec, self.wg, false);
         }
     }
@@ -798,8 +790,11 @@ impl SolidBackend for GpuSolid {
             return Vec::new();
         }
         let log = self.buf(binding::FAIL_LOG).clone();
-        let b = self.submit(&[(&log, 0, 4)]);
-        let count = bytemuck::cast_slice::<u8, u32>(&b[0])[0].min(self.n as u32);
+        let count = match self.fail_count.take() {
+            Some(c) => c,
+            None => bytemuck::cast_slice::<u8, u32>(&self.submit(&[(&log, 0, 4)])[0])[0],
+        }
+        .min(self.n as u32);
         if count <= self.fail_drained {
             return Vec::new();
         }
@@ -823,7 +818,7 @@ impl SolidBackend for GpuSolid {
             kick: input.kick as f32,
             drift: input.drift as f32,
             groups: groups_of(&[], &input.masks, &input.velocity),
-            ..self.plain()
+            ..StepParams::default()
         };
         self.push(K::Integrate, rec, self.wg, false);
     }
@@ -844,7 +839,7 @@ impl SolidBackend for GpuSolid {
             let rec = StepParams {
                 count: count as u32,
                 base: base as u32,
-                ..self.plain()
+                ..StepParams::default()
             };
             let total = (count as u32).div_ceil(WORKGROUP);
             let wx = total.min(self.ctx.limits.max_compute_workgroups_per_dimension);
@@ -872,15 +867,28 @@ impl SolidBackend for GpuSolid {
     }
 
     fn health(&mut self) -> Health {
-        let rec = self.plain();
+        let rec = StepParams::default();
         self.push(K::Health, rec, self.wg, false);
+        // One wait for the health partials, the collision-cell overflow word
+        // and the failure count (which take_failures, called next by the time
+        // loop, then needs not read again).
         let partials = self.buf(binding::PARTIALS).clone();
-        let size = 16 * (self.wg[0] * self.wg[1]) as u64;
-        let b = self.submit(&[(&partials, 0, size)]);
-        if let Some(cells) = self.cells {
-            let counts = self.buf(binding::CELL_COUNT).clone();
-            let o = self.submit(&[(&counts, 4 * cells as u64, 4)]);
-            let over = bytemuck::cast_slice::<u8, u32>(&o[0])[0];
+        let counts = self.cells.map(|_| self.buf(binding::CELL_COUNT).clone());
+        let log = self.fracture.then(|| self.buf(binding::FAIL_LOG).clone());
+        let mut reads = vec![(&partials, 0, 16 * (self.wg[0] * self.wg[1]) as u64)];
+        if let (Some(c), Some(cells)) = (&counts, self.cells) {
+            reads.push((c, 4 * cells as u64, 4));
+        }
+        if let Some(l) = &log {
+            reads.push((l, 0, 4));
+        }
+        let b = self.submit(&reads);
+        let word = |k: usize| bytemuck::cast_slice::<u8, u32>(&b[k])[0];
+        if log.is_some() {
+            self.fail_count = Some(word(b.len() - 1));
+        }
+        if self.cells.is_some() {
+            let over = word(1);
             if over > 0 {
                 if let Ok(mut slot) = self.ctx.error.lock() {
                     slot.get_or_insert_with(|| {
