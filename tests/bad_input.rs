@@ -330,6 +330,22 @@ fn empty_geometry() {
         ],
     );
 
+    // Only walls: nothing for the solver to move.
+    let text = edit("<setmksolid mk=\"1\" />", "<setmkbound mk=\"5\" />");
+    let (input, _, line) = gencase_fails("empty_geometry/walls_only", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[&at(&input, line_of(&text, "<drawbox>")), "<drawbox>", "no solid particle"],
+    );
+
+    // A group cannot be solid and wall at once.
+    let text = edit("<setmksolid mk=\"1\" />", "<setmksolid mk=\"1\" /><setmkbound mk=\"1\" />");
+    let (input, _, line) = gencase_fails("empty_geometry/wall_mk_is_solid", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[&at(&input, line_of(&text, "<setmkbound")), "<setmkbound>", "mk 1 is a solid group", "mk numbers of their own"],
+    );
+
     // An inverted domain.
     let text = edit("<pointmax x=\"0.21\"", "<pointmax x=\"-0.02\"");
     let (input, _, line) = gencase_fails("empty_geometry/domain", "bad.xml", &text, &[]);
@@ -411,7 +427,7 @@ fn truncated_particle_file() {
 fn wrong_version_particle_file() {
     let (dir, bytes) = good_casedir("wrong_version_particle_file");
     let part = dir.join("particles.lpm");
-    for version in [0u32, 2, u32::MAX] {
+    for version in [0u32, 1, 3, u32::MAX] {
         let mut b = bytes.clone();
         b[8..12].copy_from_slice(&version.to_le_bytes());
         std::fs::write(&part, &b).unwrap();
@@ -421,7 +437,7 @@ fn wrong_version_particle_file() {
             &[
                 &format!("{}: ", part.display()),
                 &format!("particle file version {version}"),
-                "this build reads version 1",
+                "this build reads version 2",
                 "rerun gencase",
             ],
         );

@@ -164,7 +164,7 @@ fn homogeneous_strain_gives_continuum_stress() {
             .iter()
             .map(|x| [eps[0] * x[0] + eps[2] * x[1], eps[2] * x[0] + eps[1] * x[1]])
             .collect();
-        let mut s = CpuSolid::<f64>::new(&case, &p, &bc, 1);
+        let mut s = CpuSolid::<f64>::new(&case, &p, &Default::default(), &bc, 1);
         s.set_state(&u, &vec![[0.0; 2]; p.len()]);
         s.bond_sums();
         let (f, _) = s.fields();

@@ -127,3 +127,65 @@ fn pin_ball_collision_conserves_momentum_and_keeps_bodies_apart() {
     assert!(v_end[1] > 0.5, "block 2 was not pushed: {v_end:?}");
     assert!(emax <= 1.001 * e0, "the collision created energy: {e0} -> {emax}");
 }
+
+#[test]
+fn block_dropped_on_a_wall_stops_on_it_without_passing_in() {
+    let d = pipeline("xml_cases/wall_contact/Drop_Def.xml", "drop", &[], &[]);
+    let (p, _) = last_state(&d);
+    let walls = lpmsph::io::particle_file::read(&d.join("particles.lpm")).unwrap().walls;
+    assert_eq!(walls.len(), 150, "three wall layers of 50 particles");
+    assert!(d.join("Walls.vtu").exists(), "gencase writes the walls for ParaView");
+    let (dp, m, g) = (1e-3, 7800.0 * 1e-6, 9.81);
+    let wall_top = walls.pos.iter().map(|w| w[1]).fold(f64::MIN, f64::max);
+    let mut min_dist = f64::INFINITY;
+    let mut rows = Vec::new();
+    for path in &lpmsph::io::snapshot::list(&d) {
+        let s = lpmsph::io::snapshot::read(path).unwrap();
+        let f = &s.fields;
+        let x: Vec<[f64; 2]> = p.pos.iter().zip(&f.u).map(|(a, u)| [a[0] + u[0], a[1] + u[1]]).collect();
+        for xi in &x {
+            for w in &walls.pos {
+                min_dist = min_dist.min(((xi[0] - w[0]).powi(2) + (xi[1] - w[1]).powi(2)).sqrt());
+            }
+        }
+        let n = p.len() as f64;
+        let vx = f.v.iter().map(|v| v[0]).sum::<f64>() / n;
+        let vz = f.v.iter().map(|v| v[1]).sum::<f64>() / n;
+        let z_bottom = x.iter().map(|q| q[1]).fold(f64::MAX, f64::min);
+        let z_mean = x.iter().map(|q| q[1]).sum::<f64>() / n;
+        rows.push((s.time, vx, vz, z_bottom, z_mean));
+    }
+    let e = csv(&d.join("Run.csv"));
+    // Mechanical energy: kinetic + strain + potential (m g z of the mean height).
+    let z0 = rows[0].4;
+    let mech: Vec<f64> = e.iter().zip(&rows).map(|(r, row)| r[3] + r[4] + 200.0 * m * g * (row.4 - z0)).collect();
+    let (e0, emax) = (mech[0], mech.iter().copied().fold(f64::MIN, f64::max));
+    let last = *rows.last().unwrap();
+    let contact = rows.iter().find(|r| r.2 > -0.5).map(|r| r.0).unwrap_or(f64::NAN);
+    println!(
+        "drop: contact at {:.3} ms, closest approach to a wall particle {:.3} dp, final mean velocity ({:.4}, {:.4}) m/s, bottom row {:.3} dp above the top wall row, energy {e0:.4} J -> max {emax:.4} J, end {:.4} J",
+        contact * 1e3,
+        min_dist / dp,
+        last.1,
+        last.2,
+        (last.3 - wall_top) / dp,
+        mech.last().unwrap()
+    );
+    // The gap of 1 mm closes at 1 m/s (plus gravity) after ~1 ms; by then
+    // the block has moved half a Dp sideways, so its bottom particles meet
+    // the wall particles in the dimples between them and touch at a height
+    // of sqrt(1 - 1/4) = 0.87 Dp: contact by about 1.13 ms.
+    assert!((0.95e-3..1.2e-3).contains(&contact), "contact at {contact} s");
+    assert!(min_dist > 0.95 * dp, "a solid particle came within {:.3} dp of a wall particle", min_dist / dp);
+    assert!(emax <= e0 * 1.001, "the contact created energy: {e0} -> {emax}");
+    // The fall is stopped: no downward motion left, no rebound, and the block
+    // rests on the wall particles (bottom row between 0.85 and 1 Dp above the
+    // top wall row: nested in the dimples, or right on top).
+    assert!(last.2.abs() < 0.05, "mean vertical velocity at the end {} m/s", last.2);
+    let h = (last.3 - wall_top) / dp;
+    assert!((0.85..1.0 + 1e-3).contains(&h), "bottom row {h:.3} dp above the top wall row");
+    // A wall of particles is rough: normal-only contact on its bumps takes
+    // the horizontal motion too (the model has no friction parameter), but
+    // never speeds the block up.
+    assert!(last.1.abs() < 0.5, "mean horizontal velocity {} m/s (0.5 before the impact)", last.1);
+}

@@ -27,7 +27,7 @@ fn run(case: &str, name: &str, vars: &[(&str, &str)], backend: &str) -> PathBuf 
 /// (time, K_I) of the first crack in every snapshot.
 fn k_history(dir: &Path) -> Vec<(f64, f64)> {
     let case = lpmsph::case::read_case(&dir.join("case.xml"), &[]).unwrap();
-    let p = lpmsph::io::particle_file::read(&dir.join("particles.lpm")).unwrap();
+    let p = lpmsph::io::particle_file::read(&dir.join("particles.lpm")).unwrap().solid;
     let fronts = crack_fronts(&case, &p);
     lpmsph::io::snapshot::list(dir)
         .iter()

@@ -10,7 +10,7 @@ use lpmsph::backend::cpu::CpuSolid;
 use lpmsph::backend::gpu::{GpuContext, GpuSolid};
 use lpmsph::backend::{Damping, ForceInput, IntegrateInput, SolidBackend};
 use lpmsph::case::{parse_case, Case};
-use lpmsph::gen::build_particles;
+use lpmsph::gen::{build_case_particles, build_particles};
 use lpmsph::model::lattice::{opposite, SLOTS};
 use lpmsph::model::particles::SolidParticles;
 use lpmsph::solver::boundary::BoundarySetup;
@@ -114,8 +114,8 @@ fn rel_diff(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
 fn backends(uts: f64, eps: f64) -> Option<(CpuSolid<f32>, GpuSolid, Case, SolidParticles, BoundarySetup)> {
     let ctx = gpu()?;
     let (case, p, bc) = scene(uts);
-    let mut cpu = CpuSolid::<f32>::new(&case, &p, &bc, 1);
-    let mut gpu = GpuSolid::new(ctx, &case, &p, &bc).expect("GPU solid");
+    let mut cpu = CpuSolid::<f32>::new(&case, &p, &Default::default(), &bc, 1);
+    let mut gpu = GpuSolid::new(ctx, &case, &p, &Default::default(), &bc).expect("GPU solid");
     let (u, v) = random_state(p.len(), eps, 11);
     cpu.set_state(&u, &v);
     gpu.set_state(&u, &v);
@@ -353,8 +353,8 @@ fn collision_matches_on_overlapping_blocks() {
     let case = parse_case(&text, "Blocks_Def.xml", Path::new("."), &[]).unwrap();
     let p = build_particles(&case).unwrap();
     let bc = BoundarySetup::new(&case, &p).unwrap();
-    let mut cpu = CpuSolid::<f32>::new(&case, &p, &bc, 1);
-    let mut gpu = GpuSolid::new(ctx, &case, &p, &bc).expect("GPU solid with collisions");
+    let mut cpu = CpuSolid::<f32>::new(&case, &p, &Default::default(), &bc, 1);
+    let mut gpu = GpuSolid::new(ctx, &case, &p, &Default::default(), &bc).expect("GPU solid with collisions");
     // Block 1 pushed 2.4 mm into the 3 mm between the facing particle rows
     // (0.4 Dp overlap) and moving at 2 m/s, with a little noise.
     let mut r = Lcg(3);
@@ -399,9 +399,9 @@ fn only_the_kernels_a_case_needs_are_built() {
     let build = |file: &str| -> Vec<&'static str> {
         let text = case_text(file);
         let case = parse_case(&text, file, Path::new("."), &[("dp".into(), "2e-3".into())]).unwrap();
-        let p = build_particles(&case).unwrap();
-        let bc = BoundarySetup::new(&case, &p).unwrap();
-        let mut k = GpuSolid::new(ctx.clone(), &case, &p, &bc).unwrap().built_kernels();
+        let all = build_case_particles(&case).unwrap();
+        let bc = BoundarySetup::new(&case, &all.solid).unwrap();
+        let mut k = GpuSolid::new(ctx.clone(), &case, &all.solid, &all.walls, &bc).unwrap().built_kernels();
         k.sort_unstable();
         k
     };
@@ -423,4 +423,44 @@ fn only_the_kernels_a_case_needs_are_built() {
     want.extend(["collision", "collision_bin", "collision_clear"]);
     want.sort_unstable();
     assert_eq!(build("collision_blocks/Blocks_Def.xml"), want);
+    // Walls: + solid-wall contact.
+    want.push("wall_contact");
+    want.sort_unstable();
+    assert_eq!(build("wall_contact/Drop_Def.xml"), want);
+}
+
+#[test]
+fn wall_contact_matches_on_a_block_pressed_into_a_wall() {
+    let Some(ctx) = gpu() else { return };
+    let text = case_text("wall_contact/Drop_Def.xml");
+    let case = parse_case(&text, "Drop_Def.xml", Path::new("."), &[]).unwrap();
+    let all = build_case_particles(&case).unwrap();
+    let (p, walls) = (&all.solid, &all.walls);
+    let bc = BoundarySetup::new(&case, p).unwrap();
+    let mut cpu = CpuSolid::<f32>::new(&case, p, walls, &bc, 1);
+    let mut gpu = GpuSolid::new(ctx, &case, p, walls, &bc).expect("GPU solid with walls");
+    // The block 1.3 mm down (0.3 Dp into the wall's top row), shifted 0.3 Dp
+    // sideways (oblique contact normals), falling at 1 m/s with some noise.
+    let mut r = Lcg(5);
+    let u: Vec<[f64; 2]> = (0..p.len()).map(|_| [0.3e-3 + 2e-6 * r.next(), -1.3e-3 + 2e-6 * r.next()]).collect();
+    let v: Vec<[f64; 2]> = (0..p.len()).map(|_| [0.5 + 0.1 * r.next(), -1.0 + 0.1 * r.next()]).collect();
+    let dt = 1e-7;
+    let fi = force_input(&case, &bc, Damping::Fixed(0.0), false);
+    let mut acc = Vec::new();
+    for s in [&mut cpu as &mut dyn SolidBackend, &mut gpu] {
+        s.set_state(&u, &v);
+        s.bond_sums();
+        s.bond_force(&fi);
+        let before = s.raw_state().acc;
+        s.collide(dt);
+        acc.push((before, s.raw_state().acc));
+    }
+    let contact = |k: usize| -> Vec<[f64; 2]> { acc[k].1.iter().zip(&acc[k].0).map(|(a, b)| [a[0] - b[0], a[1] - b[1]]).collect() };
+    let (cc, cg) = (contact(0), contact(1));
+    let touched = cc.iter().filter(|a| a[1] != 0.0).count();
+    let d = rel_diff(&cc, &cg);
+    println!("wall contact: {touched} particles touch the wall, contact accelerations differ by {d:.2e} of the largest");
+    assert_eq!(touched, 20, "the whole bottom row touches the wall");
+    assert!(cc.iter().all(|a| a[1] >= 0.0), "the wall pushes up");
+    assert!(d < 1e-4, "contact accelerations differ by {d:e} of the largest");
 }

@@ -154,7 +154,7 @@ fn one_line_error(prog: &str, args: &[&str]) -> String {
 
 /// Particles and snapshots (output order) of a run.
 fn state(dir: &Path) -> (SolidParticles, Vec<Snapshot>) {
-    let p = lpmsph::io::particle_file::read(&dir.join("particles.lpm")).unwrap();
+    let p = lpmsph::io::particle_file::read(&dir.join("particles.lpm")).unwrap().solid;
     let s: Vec<Snapshot> = snapshot::list(dir).iter().map(|f| snapshot::read(f).unwrap()).collect();
     assert!(!s.is_empty(), "{}: no snapshots", dir.display());
     (p, s)

@@ -6,6 +6,7 @@ use super::{Damping, Energies, ForceInput, ForceReductions, Health, IntegrateInp
 use crate::case::Case;
 use crate::model::lattice::{opposite, NO_NEIGHBOUR, SLOTS, SLOT_LAYER};
 use crate::model::particles::SolidParticles;
+use crate::model::walls::{WallCells, WallParticles};
 use crate::model::real::Real;
 use crate::solver::boundary::BoundarySetup;
 use crate::stages::bond::{bond_force, bond_stiffness, kinematics, BondKinematics, SlotGeometry};
@@ -63,6 +64,8 @@ pub struct CpuSolid<R: Real> {
     fixed_damping: f64,
     /// Pin-ball collision data (None unless the case enables collisions).
     collision: Option<CollisionData>,
+    /// Wall particles for solid-wall contact (None without walls or collisions).
+    walls: Option<WallContact>,
     threads: usize,
 }
 
@@ -72,8 +75,8 @@ fn r2<R: Real>(a: [f64; 2]) -> [R; 2] {
 }
 
 impl<R: Real> CpuSolid<R> {
-    /// Uploads a particle set with its materials and BC groups.
-    pub fn new(case: &Case, p: &SolidParticles, bc: &BoundarySetup, threads: usize) -> Self {
+    /// Uploads a particle set and its walls with their materials and BC groups.
+    pub fn new(case: &Case, p: &SolidParticles, walls: &WallParticles, bc: &BoundarySetup, threads: usize) -> Self {
         let n = p.len();
         let consts: Vec<_> = case.materials.iter().map(|m| m.lattice_constants(p.dp)).collect();
         let nbr = p
@@ -120,6 +123,10 @@ impl<R: Real> CpuSolid<R> {
                 rho: (0..n).map(|i| case.materials[p.material[i] as usize].density).collect(),
                 shear: (0..n).map(|i| case.materials[p.material[i] as usize].mu()).collect(),
                 dp: p.dp,
+            }),
+            walls: (case.collision.is_some() && !walls.is_empty()).then(|| WallContact {
+                pos: walls.pos.clone(),
+                cells: WallCells::for_domain(walls, case.pointmin, case.pointmax, p.dp),
             }),
             load_group: bc.load_group.clone(),
             constraint_group: bc.constraint_group.clone(),
@@ -239,7 +246,73 @@ struct CollisionData {
     dp: f64,
 }
 
+/// The fixed wall particles and their cells.
+struct WallContact {
+    /// Positions.
+    pos: Vec<[f64; 2]>,
+    /// Cells of size Dp with the walls at their centres.
+    cells: WallCells,
+}
+
 impl<R: Real> CpuSolid<R> {
+    /// Pin-ball contact of every solid particle with the wall particles closer
+    /// than Dp (paper Eq. 26-29 with a rigid, immovable wall: F1 = m_I pdot / dt,
+    /// F2 = G_I sqrt(R / 2) p^1.5, m_I = rho_I R^3, R = Dp / 2), added to the
+    /// accelerations. The walls were binned once; each particle looks at the
+    /// 3 x 3 cells around its current position.
+    fn wall_forces(&mut self, dt: f64) {
+        let (Some(c), Some(w)) = (self.collision.as_ref(), self.walls.as_ref()) else { return };
+        let h = c.dp;
+        let r = 0.5 * h;
+        let this = &*self;
+        let forces: Vec<[f64; 2]> = (0..this.u.len())
+            .into_par_iter()
+            .with_min_len(MIN_LEN)
+            .map(|i| {
+                let xi = [c.pos[i][0] + this.u[i][0].to_f64(), c.pos[i][1] + this.u[i][1].to_f64()];
+                if !(xi[0].is_finite() && xi[1].is_finite()) {
+                    return [0.0; 2];
+                }
+                let cx = (xi[0] / h).floor() as i64 - w.cells.origin[0];
+                let cz = (xi[1] / h).floor() as i64 - w.cells.origin[1];
+                let vi = [this.v[i][0].to_f64(), this.v[i][1].to_f64()];
+                let mi = c.rho[i] * r * r * r;
+                let g = c.shear[i] * (r * r / (r + r)).sqrt();
+                let mut f = [0.0; 2];
+                for dz in -1..=1 {
+                    for dx in -1..=1 {
+                        for &j in w.cells.cell(cx + dx, cz + dz) {
+                            let xj = w.pos[j as usize];
+                            let d = [xi[0] - xj[0], xi[1] - xj[1]];
+                            let dist = (d[0] * d[0] + d[1] * d[1]).sqrt();
+                            if dist >= h || dist == 0.0 {
+                                continue;
+                            }
+                            let e = [d[0] / dist, d[1] / dist];
+                            // Approach rate (Eq. 29) with the wall at rest.
+                            let pdot = -(vi[0] * e[0] + vi[1] * e[1]);
+                            if pdot <= 0.0 {
+                                continue;
+                            }
+                            let p = h - dist;
+                            let fc = c.k * (mi * pdot / dt).min(g * p.powf(1.5));
+                            f[0] += fc * e[0];
+                            f[1] += fc * e[1];
+                        }
+                    }
+                }
+                f
+            })
+            .collect();
+        for (i, fc) in forces.iter().enumerate() {
+            if fc[0] != 0.0 || fc[1] != 0.0 {
+                let im = self.inv_mass[i];
+                self.acc[i][0] += R::from_f64(fc[0]) * im;
+                self.acc[i][1] += R::from_f64(fc[1]) * im;
+            }
+        }
+    }
+
     /// Pin-ball collision force on every particle from the non-bonded
     /// particles it overlaps (distance < Dp), paper Eq. 26-29, added to the
     /// accelerations. Neighbours are found by sorting the particles into cells
@@ -334,6 +407,7 @@ impl<R: Real> CpuSolid<R> {
 impl<R: Real> SolidBackend for CpuSolid<R> {
     fn collide(&mut self, dt: f64) {
         self.collision_forces(dt);
+        self.wall_forces(dt);
     }
 
     fn describe(&self) -> String {

@@ -5,7 +5,7 @@
 use clap::Parser;
 use lpmsph::case::parse_case_tree;
 use lpmsph::fracture::crack_fronts;
-use lpmsph::gen::{build_particles, summary};
+use lpmsph::gen::{build_case_particles, summary};
 use lpmsph::solver::boundary::BoundarySetup;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -36,15 +36,16 @@ fn run(args: &Args) -> Result<(), String> {
     let text = std::fs::read_to_string(&args.case).map_err(|e| format!("{file}: cannot read case file: {e}"))?;
     let dir = args.case.parent().map(Path::to_path_buf).unwrap_or_default();
     let (case, tree) = parse_case_tree(&text, &file, &dir, &overrides).map_err(|e| e.to_string())?;
-    let particles = build_particles(&case).map_err(|e| e.to_string())?;
-    let bc = BoundarySetup::new(&case, &particles).map_err(|e| e.to_string())?;
+    let all = build_case_particles(&case).map_err(|e| e.to_string())?;
+    let particles = &all.solid;
+    let bc = BoundarySetup::new(&case, particles).map_err(|e| e.to_string())?;
     let (dt, dt_crit) = lpmsph::solver::run::time_step(&case);
-    let fronts = crack_fronts(&case, &particles);
-    let removed = summary::removed_bonds(&particles);
+    let fronts = crack_fronts(&case, particles);
+    let removed = summary::removed_bonds(particles);
     summary::check_out_dir(&args.outdir)?;
     std::fs::create_dir_all(&args.outdir).map_err(|e| format!("{}: cannot create: {e}", args.outdir.display()))?;
     // Stale outputs of an earlier run would look like results of this one.
-    for stale in ["Run.summary", "Run.csv", "Part.pvd", "SIF.csv", "Probes.csv"] {
+    for stale in ["Run.summary", "Run.csv", "Part.pvd", "SIF.csv", "Probes.csv", "Walls.vtu"] {
         let _ = std::fs::remove_file(args.outdir.join(stale));
     }
     // An earlier resolved case would make a half-written directory look
@@ -63,12 +64,15 @@ fn run(args: &Args) -> Result<(), String> {
         }
     }
     let w = |r: Result<(), String>| r;
-    w(lpmsph::io::particle_file::write(&args.outdir.join("particles.lpm"), &particles)
+    w(lpmsph::io::particle_file::write(&args.outdir.join("particles.lpm"), &all)
         .map_err(|e| format!("{}: {e}", args.outdir.display())))?;
-    w(summary::write_initial_vtu(&args.outdir.join("initial.vtu"), &particles))?;
+    w(summary::write_initial_vtu(&args.outdir.join("initial.vtu"), particles))?;
+    if !all.walls.is_empty() {
+        w(summary::write_walls_vtu(&args.outdir.join("Walls.vtu"), &all.walls))?;
+    }
     w(summary::write_removed_bonds_vtu(
         &args.outdir.join("removed_bonds.vtu"),
-        &particles,
+        particles,
         &removed,
     ))?;
     let xml = summary::resolved_case_xml(&tree, &case.name, &dir, particles.len(), particles.intact_bond_count(), dt_crit);
@@ -83,6 +87,17 @@ fn run(args: &Args) -> Result<(), String> {
             particles.intact_bond_count(),
             removed.len()
         );
+        if !all.walls.is_empty() {
+            lpmsph::say!(
+                "  {} wall particles (fixed; {})",
+                all.walls.len(),
+                if case.collision.is_some() {
+                    "the solid meets them through the pin-ball contact of <collisions>"
+                } else {
+                    "no <collisions>: the solid passes through them"
+                }
+            );
+        }
         for (m, mat) in case.materials.iter().enumerate() {
             let c = mat.lattice_constants(case.dp);
             let count = particles.material.iter().filter(|&&x| x as usize == m).count();

@@ -171,7 +171,7 @@ fn measure_cpu<R: lpmsph::model::real::Real>(text: &str, threads: usize, seconds
     let (case, p, bc) = setup(text);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
     pool.install(|| {
-        let mut s = CpuSolid::<R>::new(&case, &p, &bc, threads);
+        let mut s = CpuSolid::<R>::new(&case, &p, &Default::default(), &bc, threads);
         let (steps, wall, cpu_use) = time_steps(&mut s, &case, &bc, seconds, fracture, threads);
         Row {
             particles: p.len(),
@@ -186,7 +186,7 @@ fn measure_cpu<R: lpmsph::model::real::Real>(text: &str, threads: usize, seconds
 
 fn measure_gpu(ctx: &Arc<GpuContext>, text: &str, seconds: f64, fracture: bool) -> Result<Row, String> {
     let (case, p, bc) = setup(text);
-    let mut s = GpuSolid::new(ctx.clone(), &case, &p, &bc)?;
+    let mut s = GpuSolid::new(ctx.clone(), &case, &p, &Default::default(), &bc)?;
     let (steps, wall, cpu_use) = time_steps(&mut s, &case, &bc, seconds, fracture, 1);
     if let Some(e) = s.fault() {
         return Err(e);

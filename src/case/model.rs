@@ -11,6 +11,12 @@ pub enum Command {
         /// The group number.
         mk: u32,
     },
+    /// `<setmkbound mk="N"/>`: following shapes create fixed wall particles of
+    /// group N (DualSPHysics boundary particles).
+    SetMkBound {
+        /// The group number.
+        mk: u32,
+    },
     /// `<setdrawmode mode="full|void"/>`: fill shapes, or remove particles inside them.
     SetDrawMode {
         /// True for `void` (carve).

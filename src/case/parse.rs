@@ -276,7 +276,7 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     let cmds = cx.req_child(geo, "commands")?;
     cx.check(cmds, &[], &["mainlist"])?;
     let main = cx.req_child(cmds, "mainlist")?;
-    cx.check(main, &[], &["setmksolid", "setdrawmode", "drawbox", "drawpolygon", "drawcircle"])?;
+    cx.check(main, &[], &["setmksolid", "setmkbound", "setdrawmode", "drawbox", "drawpolygon", "drawcircle"])?;
     let mut commands = Vec::new();
     for c in &main.children {
         commands.push(match c.name.as_str() {
@@ -287,6 +287,14 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                     return Err(cx.err(c, format!("mk = {mk}: group numbers must be below 2^30")));
                 }
                 Command::SetMkSolid { mk }
+            }
+            "setmkbound" => {
+                cx.check(c, &["mk"], &[])?;
+                let mk = cx.u32_attr(c, "mk")?.ok_or_else(|| cx.err(c, "missing attribute 'mk'".into()))?;
+                if mk >= 1 << 30 {
+                    return Err(cx.err(c, format!("mk = {mk}: group numbers must be below 2^30")));
+                }
+                Command::SetMkBound { mk }
             }
             "setdrawmode" => {
                 cx.check(c, &["mode"], &[])?;
@@ -432,6 +440,17 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                     format!("mk {mk} has no <solid> entry giving its material"),
                 ));
             }
+        }
+    }
+    // A group is either solid or wall: boundary conditions, probes and
+    // outputs name groups by mk alone.
+    for e in main.children.iter().filter(|e| e.name == "setmkbound") {
+        let mk = cx.u32_attr(e, "mk")?.unwrap_or(0);
+        if solids.iter().any(|s| s.mk == mk) {
+            return Err(cx.err(
+                e,
+                format!("mk {mk} is a solid group (it has a <solid> entry): wall groups need mk numbers of their own"),
+            ));
         }
     }
 

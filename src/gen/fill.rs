@@ -5,11 +5,25 @@ use super::crack::{self, apply_cracks};
 use crate::case::{Case, CaseError, Command, Shape};
 use crate::model::lattice::{NO_NEIGHBOUR, SLOTS, SLOT_OFFSETS};
 use crate::model::particles::SolidParticles;
+use crate::model::walls::{CaseParticles, WallParticles};
 use std::collections::HashMap;
 
-/// Occupied lattice sites after the geometry commands: (cell, mk), in row order
-/// (z, then x).
-pub fn fill_lattice(case: &Case) -> Result<Vec<([i32; 2], u32)>, CaseError> {
+/// An occupied lattice site after the geometry commands.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Site {
+    /// Lattice coordinates (i, k).
+    pub cell: [i32; 2],
+    /// Group number.
+    pub mk: u32,
+    /// A wall particle (`<setmkbound>`) rather than a solid one.
+    pub wall: bool,
+}
+
+/// Bit of a grid value that marks a wall site (mk < 2^30 leaves it free).
+const WALL_BIT: u32 = 1 << 31;
+
+/// Occupied lattice sites after the geometry commands, in row order (z, then x).
+pub fn fill_lattice(case: &Case) -> Result<Vec<Site>, CaseError> {
     let dp = case.dp;
     // Cell index range whose centres lie inside the domain.
     let lo = [0, 1].map(|d| (case.pointmin[d] / dp - 0.5).ceil() as i64);
@@ -26,13 +40,14 @@ pub fn fill_lattice(case: &Case) -> Result<Vec<([i32; 2], u32)>, CaseError> {
         ));
     }
     let (nx, nz) = (n[0] as usize, n[1] as usize);
-    // 0 = empty, mk + 1 otherwise.
+    // 0 = empty, mk + 1 otherwise, with WALL_BIT for wall sites.
     let mut grid = vec![0u32; nx * nz];
     let mut mk: Option<u32> = None;
     let mut void = false;
     for c in &case.commands {
         match c {
-            Command::SetMkSolid { mk: m } => mk = Some(*m),
+            Command::SetMkSolid { mk: m } => mk = Some(*m + 1),
+            Command::SetMkBound { mk: m } => mk = Some((*m + 1) | WALL_BIT),
             Command::SetDrawMode { void: v } => void = *v,
             Command::Draw { shape, line } => {
                 let Some(m) = mk.or(if void { Some(0) } else { None }) else {
@@ -40,7 +55,7 @@ pub fn fill_lattice(case: &Case) -> Result<Vec<([i32; 2], u32)>, CaseError> {
                         &case.file,
                         *line,
                         "mainlist",
-                        "a shape is drawn before any <setmksolid>: which group should it fill?".into(),
+                        "a shape is drawn before any <setmksolid> or <setmkbound>: which group should it fill?".into(),
                     ));
                 };
                 let (bmin, bmax) = shape.bounds();
@@ -53,7 +68,7 @@ pub fn fill_lattice(case: &Case) -> Result<Vec<([i32; 2], u32)>, CaseError> {
                         let p = [(i as f64 + 0.5) * dp, (k as f64 + 0.5) * dp];
                         if shape.contains(p) {
                             let idx = (k - lo[1]) as usize * nx + (i - lo[0]) as usize;
-                            grid[idx] = if void { 0 } else { m + 1 };
+                            grid[idx] = if void { 0 } else { m };
                         }
                     }
                 }
@@ -65,13 +80,17 @@ pub fn fill_lattice(case: &Case) -> Result<Vec<([i32; 2], u32)>, CaseError> {
         for i in 0..nx {
             let g = grid[k * nx + i];
             if g != 0 {
-                sites.push(([(i as i64 + lo[0]) as i32, (k as i64 + lo[1]) as i32], g - 1));
+                sites.push(Site {
+                    cell: [(i as i64 + lo[0]) as i32, (k as i64 + lo[1]) as i32],
+                    mk: (g & !WALL_BIT) - 1,
+                    wall: g & WALL_BIT != 0,
+                });
             }
         }
     }
-    if sites.is_empty() {
+    if !sites.iter().any(|s| !s.wall) {
         let msg = format!(
-            "empty geometry: the commands place no particle inside pointmin ({}, {}) .. pointmax ({}, {}) at dp = {dp} (check the shapes, the domain and setdrawmode)",
+            "empty geometry: the commands place no solid particle inside pointmin ({}, {}) .. pointmax ({}, {}) at dp = {dp} (check the shapes, the domain and setdrawmode)",
             case.pointmin[0], case.pointmin[1], case.pointmax[0], case.pointmax[1]
         );
         // Point at the first shape drawn: the geometry starts there.
@@ -94,12 +113,31 @@ pub fn fill_lattice(case: &Case) -> Result<Vec<([i32; 2], u32)>, CaseError> {
     Ok(sites)
 }
 
-/// Builds the particle set of a case: fill, RP cracks, bonds, RB cracks.
-pub fn build_particles(case: &Case) -> Result<SolidParticles, CaseError> {
+/// Builds the solid and the walls of a case.
+pub fn build_case_particles(case: &Case) -> Result<CaseParticles, CaseError> {
     let sites = fill_lattice(case)?;
+    let mut walls = WallParticles::default();
+    for s in sites.iter().filter(|s| s.wall) {
+        walls.pos.push([(s.cell[0] as f64 + 0.5) * case.dp, (s.cell[1] as f64 + 0.5) * case.dp]);
+        walls.cell.push(s.cell);
+        walls.mk.push(s.mk);
+    }
+    Ok(CaseParticles {
+        solid: solid_from_sites(case, &sites)?,
+        walls,
+    })
+}
+
+/// Builds the solid particle set of a case: fill, RP cracks, bonds, RB cracks.
+pub fn build_particles(case: &Case) -> Result<SolidParticles, CaseError> {
+    solid_from_sites(case, &fill_lattice(case)?)
+}
+
+/// The solid from the filled sites: RP cracks, bonds, RB cracks.
+fn solid_from_sites(case: &Case, sites: &[Site]) -> Result<SolidParticles, CaseError> {
     let dp = case.dp;
     let mut p = SolidParticles { dp, ..Default::default() };
-    for (cell, mk) in &sites {
+    for Site { cell, mk, .. } in sites.iter().filter(|s| !s.wall) {
         let mat = case.solids.iter().find(|s| s.mk == *mk).map(|s| s.material).ok_or_else(|| {
             CaseError::file(
                 &case.file,
@@ -212,8 +250,8 @@ mod tests {
             0.01,
         );
         let sites = fill_lattice(&c).unwrap();
-        let mk2 = sites.iter().filter(|s| s.1 == 2).count();
-        let mk1 = sites.iter().filter(|s| s.1 == 1).count();
+        let mk2 = sites.iter().filter(|s| s.mk == 2).count();
+        let mk1 = sites.iter().filter(|s| s.mk == 1).count();
         assert_eq!(mk2, 20 * 40);
         let hole = 20 * 40 - mk1;
         let exact = std::f64::consts::PI * 25.0; // radius 5 cells

@@ -1,4 +1,5 @@
-//! Case -> particles: the lattice fill of the geometry commands, the bonds,
+//! Case -> particles: the lattice fill of the geometry commands (solid and
+//! wall sites), the bonds,
 //! the initial cracks (RB/RP) and the particle selections of boundary
 //! conditions and probes.
 
@@ -8,5 +9,5 @@ pub mod selection;
 pub mod summary;
 
 pub use crack::{apply_cracks, snapped_crack, SnappedCrack};
-pub use fill::{build_particles, fill_lattice};
+pub use fill::{build_case_particles, build_particles, fill_lattice, Site};
 pub use selection::select;

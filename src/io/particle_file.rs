@@ -1,19 +1,23 @@
-//! The particle file `<name>.lpm` written by `gencase`: the lattice, groups,
-//! materials and bonds (see `docs/file-formats.md`).
+//! The particle file `particles.lpm` written by `gencase`: the solid lattice,
+//! groups, materials and bonds, then the wall particles (see
+//! `docs/file-formats.md`).
 
 use super::binary::{Decoder, Encoder};
 use crate::case::CaseError;
 use crate::model::lattice::SLOTS;
 use crate::model::particles::SolidParticles;
+use crate::model::walls::{CaseParticles, WallParticles};
 use std::path::Path;
 
 /// Magic bytes at the start of a particle file.
 pub const MAGIC: &[u8; 8] = b"LPMSPHPF";
 /// Format version this build writes and reads.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
-/// Encodes a particle set.
-pub fn encode(p: &SolidParticles) -> Vec<u8> {
+/// Encodes the particles of a case.
+pub fn encode(all: &CaseParticles) -> Vec<u8> {
+    let p = &all.solid;
+    let w = &all.walls;
     let mut e = Encoder::default();
     e.bytes(MAGIC);
     e.u32(VERSION);
@@ -28,12 +32,17 @@ pub fn encode(p: &SolidParticles) -> Vec<u8> {
     e.pod(&p.nbr);
     e.pod(&p.intact);
     e.pod(&p.initial);
+    e.bytes(b"WALL");
+    e.u64(w.len() as u64);
+    e.pod(&w.pos);
+    e.pod(&w.cell);
+    e.pod(&w.mk);
     e.bytes(b"END.");
     e.buf
 }
 
-/// Decodes a particle set; errors name the file and what is wrong.
-pub fn decode(data: &[u8], file: &str) -> Result<SolidParticles, CaseError> {
+/// Decodes the particles of a case; errors name the file and what is wrong.
+pub fn decode(data: &[u8], file: &str) -> Result<CaseParticles, CaseError> {
     let mut d = Decoder::new(data, file);
     let magic = d.take(8, "magic")?;
     if magic != MAGIC {
@@ -67,6 +76,15 @@ pub fn decode(data: &[u8], file: &str) -> Result<SolidParticles, CaseError> {
         intact: d.pod(n, "intact masks")?,
         initial: d.pod(n, "initial masks")?,
     };
+    if d.take(4, "wall section marker")? != b"WALL" {
+        return Err(d.error("missing wall section marker: the file is corrupt".into()));
+    }
+    let nw = d.u64("wall particle count")? as usize;
+    let walls = WallParticles {
+        pos: d.pod(nw, "wall positions")?,
+        cell: d.pod(nw, "wall cells")?,
+        mk: d.pod(nw, "wall mk")?,
+    };
     if d.take(4, "end marker")? != b"END." {
         return Err(d.error("missing end marker: the file is corrupt".into()));
     }
@@ -76,16 +94,16 @@ pub fn decode(data: &[u8], file: &str) -> Result<SolidParticles, CaseError> {
             return Err(d.error(format!("particle {i} refers to a neighbour outside 0..{n}: the file is corrupt")));
         }
     }
-    Ok(p)
+    Ok(CaseParticles { solid: p, walls })
 }
 
 /// Writes a particle file atomically.
-pub fn write(path: &Path, p: &SolidParticles) -> std::io::Result<()> {
+pub fn write(path: &Path, p: &CaseParticles) -> std::io::Result<()> {
     super::write_atomic(path, &encode(p))
 }
 
 /// Reads a particle file.
-pub fn read(path: &Path) -> Result<SolidParticles, CaseError> {
+pub fn read(path: &Path) -> Result<CaseParticles, CaseError> {
     let file = path.display().to_string();
     let data = std::fs::read(path).map_err(|e| CaseError::file(&file, format!("cannot read particle file: {e}")))?;
     decode(&data, &file)

@@ -8,6 +8,7 @@ use crate::backend::{Damping, ForceInput, IntegrateInput, SolidBackend};
 use crate::case::Case;
 use crate::gen::select;
 use crate::model::particles::SolidParticles;
+use crate::model::walls::WallParticles;
 use crate::model::real::Precision;
 use crate::stages::{Stage, StagePlan};
 use std::io::IsTerminal;
@@ -57,7 +58,7 @@ impl BackendChoice {
 }
 
 /// Opens the backend the options ask for.
-fn open_gpu(case: &Case, p: &SolidParticles, bc: &BoundarySetup, choice: BackendChoice) -> Result<Option<GpuSolid>, String> {
+fn open_gpu(case: &Case, p: &SolidParticles, walls: &WallParticles, bc: &BoundarySetup, choice: BackendChoice) -> Result<Option<GpuSolid>, String> {
     let fallback = |why: String| -> Result<Option<GpuSolid>, String> {
         if choice == BackendChoice::Gpu {
             Err(format!("--backend gpu: {why}"))
@@ -71,7 +72,7 @@ fn open_gpu(case: &Case, p: &SolidParticles, bc: &BoundarySetup, choice: Backend
         Err(e) => return fallback(e),
     };
     log_adapter(&ctx);
-    match GpuSolid::new(ctx, case, p, bc) {
+    match GpuSolid::new(ctx, case, p, walls, bc) {
         Ok(s) => {
             log::info!(
                 "GPU memory: {:.1} MiB ({:.0} bytes per particle)",
@@ -133,7 +134,8 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
         ));
     }
     let case = crate::case::read_case(&case_path, &[]).map_err(|e| e.to_string())?;
-    let particles = crate::io::particle_file::read(&part_path).map_err(|e| e.to_string())?;
+    let all = crate::io::particle_file::read(&part_path).map_err(|e| e.to_string())?;
+    let (particles, walls) = (&all.solid, &all.walls);
     if let Some(r) = &case.resolved {
         if r.particles != particles.len() || r.bonds != particles.intact_bond_count() {
             return Err(format!(
@@ -164,31 +166,34 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
         .num_threads(threads)
         .build()
         .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
-    let bc = BoundarySetup::new(&case, &particles).map_err(|e| e.to_string())?;
+    let bc = BoundarySetup::new(&case, particles).map_err(|e| e.to_string())?;
+    if !walls.is_empty() && std::fs::canonicalize(&opts.out_dir).ok() != std::fs::canonicalize(&opts.case_dir).ok() {
+        crate::gen::summary::write_walls_vtu(&opts.out_dir.join("Walls.vtu"), walls)?;
+    }
     let gpu = match (opts.backend, opts.precision) {
         (BackendChoice::Gpu, Precision::F64) => return Err(
             "--precision f64 runs on the CPU only (the GPU kernels are float32, which every GPU has): use --backend cpu or --precision f32"
                 .into(),
         ),
         (BackendChoice::Cpu, _) | (BackendChoice::Auto, Precision::F64) => None,
-        (choice, Precision::F32) => open_gpu(&case, &particles, &bc, choice)?,
+        (choice, Precision::F32) => open_gpu(&case, particles, walls, &bc, choice)?,
     };
     pool.install(|| match (gpu, opts.precision) {
-        (Some(g), _) => run_with(&case, &particles, &bc, opts, g, "f32"),
+        (Some(g), _) => run_with(&case, particles, &bc, opts, g, "f32"),
         (None, Precision::F32) => run_with(
             &case,
-            &particles,
+            particles,
             &bc,
             opts,
-            CpuSolid::<f32>::new(&case, &particles, &bc, threads),
+            CpuSolid::<f32>::new(&case, particles, walls, &bc, threads),
             "f32",
         ),
         (None, Precision::F64) => run_with(
             &case,
-            &particles,
+            particles,
             &bc,
             opts,
-            CpuSolid::<f64>::new(&case, &particles, &bc, threads),
+            CpuSolid::<f64>::new(&case, particles, walls, &bc, threads),
             "f64",
         ),
     })

@@ -50,7 +50,7 @@ pub fn pipeline(case: &str, name: &str, vars: &[(&str, &str)], extra: &[&str]) -
 
 /// Loads the particles and the last snapshot of a run.
 pub fn last_state(dir: &Path) -> (lpmsph::model::particles::SolidParticles, lpmsph::io::snapshot::Snapshot) {
-    let p = lpmsph::io::particle_file::read(&dir.join("particles.lpm")).unwrap();
+    let p = lpmsph::io::particle_file::read(&dir.join("particles.lpm")).unwrap().solid;
     let snaps = lpmsph::io::snapshot::list(dir);
     let s = lpmsph::io::snapshot::read(snaps.last().expect("snapshots written")).unwrap();
     (p, s)

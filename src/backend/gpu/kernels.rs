@@ -48,8 +48,12 @@ pub mod binding {
     pub const CELL_COUNT: u32 = 16;
     /// Particles of each collision cell.
     pub const CELL_ITEMS: u32 = 17;
+    /// Start of each cell's walls in `WALL_POS`, then the wall count.
+    pub const WALL_START: u32 = 18;
+    /// Wall positions sorted by cell.
+    pub const WALL_POS: u32 = 19;
     /// Number of storage bindings.
-    pub const COUNT: usize = 18;
+    pub const COUNT: usize = 20;
 }
 
 use binding::*;
@@ -180,6 +184,13 @@ pub const COLLISION: Kernel = Kernel {
     ],
 };
 
+/// Collision stage, pass 4 (cases with walls): solid-wall contact.
+pub const WALL_CONTACT: Kernel = Kernel {
+    name: "wall_contact",
+    body: include_str!("../../../kernels/wall_contact.wgsl"),
+    bindings: &[(U, R), (V, R), (ACC, W), (META, R), (POS, R), (WALL_START, R), (WALL_POS, R)],
+};
+
 /// Every kernel (for validation).
 pub const ALL: &[Kernel] = &[
     BOND_SUMS,
@@ -192,6 +203,7 @@ pub const ALL: &[Kernel] = &[
     COLLISION_CLEAR,
     COLLISION_BIN,
     COLLISION,
+    WALL_CONTACT,
 ];
 
 /// Floats per entry of the stress kernel's output.

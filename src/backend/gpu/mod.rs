@@ -19,6 +19,7 @@ use super::{Damping, Energies, ForceInput, ForceReductions, Health, IntegrateInp
 use crate::case::Case;
 use crate::model::lattice::{reference_length, reference_vector, NO_NEIGHBOUR, SLOTS};
 use crate::model::particles::SolidParticles;
+use crate::model::walls::{WallCells, WallParticles};
 use crate::solver::boundary::BoundarySetup;
 use kernels::{binding, Access, Kernel, OUT_STRIDE};
 use params::{
@@ -43,6 +44,7 @@ enum K {
     CollisionClear,
     CollisionBin,
     Collision,
+    WallContact,
 }
 
 impl K {
@@ -58,6 +60,7 @@ impl K {
             K::CollisionClear => kernels::COLLISION_CLEAR,
             K::CollisionBin => kernels::COLLISION_BIN,
             K::Collision => kernels::COLLISION,
+            K::WallContact => kernels::WALL_CONTACT,
         }
     }
 }
@@ -104,6 +107,8 @@ pub struct GpuSolid {
     fail_count: Option<u32>,
     /// Collision cells (None without collisions).
     cells: Option<u32>,
+    /// Solid-wall contact is built.
+    walls: bool,
     fail_drained: u32,
     fixed_damping: f64,
     adaptive: bool,
@@ -135,7 +140,7 @@ fn vec2s(b: &[u8]) -> Vec<[f64; 2]> {
 impl GpuSolid {
     /// Uploads a particle set with its materials and BC groups; `Err` when the
     /// case needs something this device or backend cannot do.
-    pub fn new(ctx: Arc<GpuContext>, case: &Case, p: &SolidParticles, bc: &BoundarySetup) -> Result<Self, String> {
+    pub fn new(ctx: Arc<GpuContext>, case: &Case, p: &SolidParticles, walls: &WallParticles, bc: &BoundarySetup) -> Result<Self, String> {
         let n = p.len();
         if case.materials.len() > MAX_MATERIALS {
             return Err(format!(
@@ -198,11 +203,16 @@ impl GpuSolid {
             grid: [0.0; 4],
             grid_n: [0; 4],
         };
-        // Collision cells of size Dp over the case's domain.
+        // Collision cells of size Dp over the case's domain, corners on
+        // multiples of Dp (the walls sit at cell centres).
+        let wall_cells = (case.collision.is_some() && !walls.is_empty())
+            .then(|| WallCells::for_domain(walls, case.pointmin, case.pointmax, p.dp));
         let collision = case.collision.map(|c| {
-            let nx = ((case.pointmax[0] - case.pointmin[0]) / p.dp).ceil() as u32 + 1;
-            let nz = ((case.pointmax[1] - case.pointmin[1]) / p.dp).ceil() as u32 + 1;
-            scene.grid = [case.pointmin[0] as f32, case.pointmin[1] as f32, p.dp as f32, c.k as f32];
+            let g = wall_cells
+                .clone()
+                .unwrap_or_else(|| WallCells::for_domain(&WallParticles::default(), case.pointmin, case.pointmax, p.dp));
+            let (nx, nz) = (g.n[0] as u32, g.n[1] as u32);
+            scene.grid = [(g.origin[0] as f64 * p.dp) as f32, (g.origin[1] as f64 * p.dp) as f32, p.dp as f32, c.k as f32];
             scene.grid_n = [nx, nz, nx * nz, params::CELL_CAP];
             nx as u64 * nz as u64
         });
@@ -268,6 +278,10 @@ impl GpuSolid {
             buffers[binding::CELL_COUNT as usize] = Some(make("cell_count", 4 * (cells + 1)));
             buffers[binding::CELL_ITEMS as usize] = Some(make("cell_items", 4 * params::CELL_CAP as u64 * cells));
         }
+        if let Some(w) = &wall_cells {
+            buffers[binding::WALL_START as usize] = Some(make("wall_start", 4 * w.start.len() as u64));
+            buffers[binding::WALL_POS as usize] = Some(make("wall_pos", 8 * w.order.len() as u64));
+        }
         // Output chunk: as many particles as one binding holds.
         let chunk = n
             .min(OUT_CHUNK)
@@ -304,6 +318,11 @@ impl GpuSolid {
         if collision.is_some() {
             let pos: Vec<[f32; 2]> = p.pos.iter().map(|x| [x[0] as f32, x[1] as f32]).collect();
             q.write_buffer(buf(binding::POS), 0, bytemuck::cast_slice(&pos));
+        }
+        if let Some(w) = &wall_cells {
+            let sorted: Vec<[f32; 2]> = w.order.iter().map(|&j| walls.pos[j as usize].map(|x| x as f32)).collect();
+            q.write_buffer(buf(binding::WALL_START), 0, bytemuck::cast_slice(&w.start));
+            q.write_buffer(buf(binding::WALL_POS), 0, bytemuck::cast_slice(&sorted));
         }
         for b in [
             binding::U,
@@ -381,6 +400,9 @@ impl GpuSolid {
             wanted.push((K::CollisionBin, kernels::COLLISION_BIN));
             wanted.push((K::Collision, kernels::COLLISION));
         }
+        if wall_cells.is_some() {
+            wanted.push((K::WallContact, kernels::WALL_CONTACT));
+        }
         let scope = dev.push_error_scope(wgpu::ErrorFilter::Validation);
         let mut pipes = Vec::new();
         for (k, kernel) in wanted {
@@ -412,6 +434,7 @@ impl GpuSolid {
             fracture,
             fail_count: None,
             cells: collision.map(|c| c as u32),
+            walls: wall_cells.is_some(),
             fail_drained: 0,
             fixed_damping: 0.0,
             adaptive: false,
@@ -776,6 +799,9 @@ impl SolidBackend for GpuSolid {
         self.push(K::CollisionBin, rec, self.wg, false);
         let rec = StepParams { dt: dt as f32, ..rec };
         self.push(K::Collision, rec, self.wg, false);
+        if self.walls {
+            self.push(K::WallContact, rec, self.wg, false);
+        }
     }
 
     fn fracture(&mut self) {
