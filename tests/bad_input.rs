@@ -458,6 +458,38 @@ fn wrong_version_particle_file() {
 }
 
 #[test]
+fn bad_validation_references() {
+    let with = |r: &str| edit("</execution>", &format!("</execution>\n    <validation>\n        {r}\n    </validation>"));
+    // An unknown quantity.
+    let text = with(r#"<reference name="E" quantity="youngs_modulus" value="1e9" />"#);
+    let (input, _, line) = gencase_fails("bad_validation/quantity", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[&at(&input, line_of(&text, "<reference")), "<reference>", "quantity = 'youngs_modulus'", "expected sif, sif_history"],
+    );
+    // A SIF in a case without cracks.
+    let text = with(r#"<reference name="K" quantity="sif" value="1e6" />"#);
+    let (input, _, line) = gencase_fails("bad_validation/no_crack", "bad.xml", &text, &[]);
+    assert_says(&line, &[&at(&input, line_of(&text, "<reference")), "the case has no <crack>", "needs one"]);
+    // A reaction on a boundary that is not kinematic.
+    let text = with(r#"<reference name="s" quantity="reaction_stress_at_first_fracture" boundary="right" value="1e6" />"#);
+    let (input, _, line) = gencase_fails("bad_validation/reaction", "bad.xml", &text, &[]);
+    assert_says(&line, &[&at(&input, line_of(&text, "<reference")), "boundary 'right'", "<velocity> or <fixed>"]);
+    // A curve file that is not there, and one with a missing column.
+    let text = with(r#"<reference name="c" quantity="first_fracture_time" file="nowhere.csv" value="1" />"#);
+    let (input, _, line) = gencase_fails("bad_validation/attr", "bad.xml", &text, &[]);
+    assert_says(&line, &[&at(&input, line_of(&text, "<reference")), "unknown attribute 'file'"]);
+    let d = scratch("bad_input/bad_validation/curve");
+    std::fs::write(d.join("curve.csv"), "# a curve\nt,k\n0,1\n1,2\n").unwrap();
+    let base = include_str!("../xml_cases/C_dynamic_sif/CaseC_step_Def.xml");
+    let bad = base.replace(r#"y_column="step" x_scale"#, r#"y_column="stepp" x_scale"#);
+    let (input, _, line) = gencase_fails("bad_validation/column", "bad.xml", &bad.replace("freund_curve.csv", &d.join("curve_missing.csv").display().to_string()), &[]);
+    assert_says(&line, &[&at(&input, line_of(&bad, "<reference")), "cannot read reference curve"]);
+    let (_, _, line) = gencase_fails("bad_validation/column2", "bad.xml", &bad.replace("freund_curve.csv", &d.join("curve.csv").display().to_string()), &[]);
+    assert_says(&line, &["curve.csv:2: ", "no column 't_over_tc'", "the header has: t, k"]);
+}
+
+#[test]
 fn unknown_var() {
     let (input, _, line) = gencase_fails("unknown_var", "bad.xml", GOOD, &[("foo", "1")]);
     assert_says(

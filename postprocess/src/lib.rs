@@ -1,6 +1,9 @@
 //! Post-processing of lpmsph runs: shared loading of a run directory and the
-//! small helpers the binaries use (`lpmsph-sif`, `lpmsph-probe`, `lpmsph-vtk`).
+//! small helpers the binaries use (`lpmsph-sif`, `lpmsph-probe`, `lpmsph-vtk`),
+//! and the measurements of `lpmsph-study` ([`study`]).
 #![warn(missing_docs)]
+
+pub mod study;
 
 use lpmsph::case::Case;
 use lpmsph::io::snapshot;

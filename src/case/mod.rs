@@ -4,8 +4,10 @@
 pub mod error;
 pub mod model;
 pub mod parse;
+pub mod references;
 pub mod xml;
 
 pub use error::CaseError;
 pub use model::*;
 pub use parse::{parse_case, parse_case_tree, read_case};
+pub use references::{Norm, Quantity, Reference, Target};

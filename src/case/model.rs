@@ -430,6 +430,8 @@ pub struct Case {
     pub collision: Option<Collision>,
     /// Initial velocities by group.
     pub initial_velocities: Vec<InitialVelocity>,
+    /// Reference values and curves of `<validation>`.
+    pub references: Vec<super::references::Reference>,
 }
 
 impl Case {

@@ -11,20 +11,20 @@ use std::path::Path;
 /// Attributes accepted on every element (DualSPHysics style documentation).
 const DOC_ATTRS: [&str; 2] = ["comment", "units_comment"];
 
-struct Ctx<'a> {
-    file: &'a str,
-    dir: &'a Path,
+pub(super) struct Ctx<'a> {
+    pub(super) file: &'a str,
+    pub(super) dir: &'a Path,
 }
 
-type R<T> = Result<T, CaseError>;
+pub(super) type R<T> = Result<T, CaseError>;
 
 impl Ctx<'_> {
-    fn err(&self, el: &Element, msg: String) -> CaseError {
+    pub(super) fn err(&self, el: &Element, msg: String) -> CaseError {
         CaseError::at(self.file, el.line, &el.name, msg)
     }
 
     /// Rejects unknown attributes and children.
-    fn check(&self, el: &Element, attrs: &[&str], children: &[&str]) -> R<()> {
+    pub(super) fn check(&self, el: &Element, attrs: &[&str], children: &[&str]) -> R<()> {
         for (k, _) in &el.attrs {
             if !attrs.contains(&k.as_str()) && !DOC_ATTRS.contains(&k.as_str()) {
                 let mut expected: Vec<&str> = attrs.to_vec();
@@ -53,11 +53,11 @@ impl Ctx<'_> {
         Ok(())
     }
 
-    fn attr<'e>(&self, el: &'e Element, name: &str) -> Option<&'e str> {
+    pub(super) fn attr<'e>(&self, el: &'e Element, name: &str) -> Option<&'e str> {
         el.attrs.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_str())
     }
 
-    fn req_str<'e>(&self, el: &'e Element, name: &str) -> R<&'e str> {
+    pub(super) fn req_str<'e>(&self, el: &'e Element, name: &str) -> R<&'e str> {
         match self.attr(el, name) {
             Some(v) if !v.trim().is_empty() => Ok(v.trim()),
             Some(_) => Err(self.err(el, format!("attribute '{name}' is empty: a value is expected"))),
@@ -65,7 +65,7 @@ impl Ctx<'_> {
         }
     }
 
-    fn num(&self, el: &Element, name: &str, v: &str) -> R<f64> {
+    pub(super) fn num(&self, el: &Element, name: &str, v: &str) -> R<f64> {
         let x: f64 = v
             .trim()
             .parse()
@@ -76,19 +76,19 @@ impl Ctx<'_> {
         Ok(x)
     }
 
-    fn req_f64(&self, el: &Element, name: &str) -> R<f64> {
+    pub(super) fn req_f64(&self, el: &Element, name: &str) -> R<f64> {
         let v = self.req_str(el, name)?;
         self.num(el, name, v)
     }
 
-    fn opt_f64(&self, el: &Element, name: &str) -> R<Option<f64>> {
+    pub(super) fn opt_f64(&self, el: &Element, name: &str) -> R<Option<f64>> {
         match self.attr(el, name) {
             None => Ok(None),
             Some(_) => Ok(Some(self.req_f64(el, name)?)),
         }
     }
 
-    fn positive(&self, el: &Element, name: &str) -> R<f64> {
+    pub(super) fn positive(&self, el: &Element, name: &str) -> R<f64> {
         let x = self.req_f64(el, name)?;
         if x <= 0.0 {
             return Err(self.err(el, format!("attribute '{name}' = {x} must be positive")));
@@ -96,7 +96,7 @@ impl Ctx<'_> {
         Ok(x)
     }
 
-    fn u32_attr(&self, el: &Element, name: &str) -> R<Option<u32>> {
+    pub(super) fn u32_attr(&self, el: &Element, name: &str) -> R<Option<u32>> {
         match self.attr(el, name) {
             None => Ok(None),
             Some(v) => v
@@ -107,7 +107,7 @@ impl Ctx<'_> {
         }
     }
 
-    fn bool_attr(&self, el: &Element, name: &str, default: bool) -> R<bool> {
+    pub(super) fn bool_attr(&self, el: &Element, name: &str, default: bool) -> R<bool> {
         match self.attr(el, name) {
             None => Ok(default),
             Some("true") | Some("1") => Ok(true),
@@ -116,7 +116,7 @@ impl Ctx<'_> {
         }
     }
 
-    fn one_child<'e>(&self, el: &'e Element, name: &str) -> R<Option<&'e Element>> {
+    pub(super) fn one_child<'e>(&self, el: &'e Element, name: &str) -> R<Option<&'e Element>> {
         let mut it = el.children.iter().filter(|c| c.name == name);
         let first = it.next();
         if let Some(second) = it.next() {
@@ -130,13 +130,13 @@ impl Ctx<'_> {
         Ok(first)
     }
 
-    fn req_child<'e>(&self, el: &'e Element, name: &str) -> R<&'e Element> {
+    pub(super) fn req_child<'e>(&self, el: &'e Element, name: &str) -> R<&'e Element> {
         self.one_child(el, name)?
             .ok_or_else(|| self.err(el, format!("missing child element <{name}>")))
     }
 
     /// A point given by x, (y), z attributes; y ignored in 2D but must be a number.
-    fn point(&self, el: &Element, extra: &[&str]) -> R<[f64; 2]> {
+    pub(super) fn point(&self, el: &Element, extra: &[&str]) -> R<[f64; 2]> {
         let mut allowed = vec!["x", "y", "z"];
         allowed.extend_from_slice(extra);
         self.check(el, &allowed, &[])?;
@@ -165,7 +165,7 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     if root.name != "case" {
         return Err(cx.err(&root, "root element must be <case>".into()));
     }
-    cx.check(&root, &["name"], &["casedef", "execution", "resolved"])?;
+    cx.check(&root, &["name"], &["casedef", "execution", "validation", "resolved"])?;
     // Variables first: they may be used anywhere else.
     let mut vars: BTreeMap<String, String> = BTreeMap::new();
     let mut var_order = Vec::new();
@@ -705,7 +705,9 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         }
     }
     let vars = var_order.iter().map(|k| (k.clone(), vars[k].clone())).collect();
+    let references = super::references::parse_validation(&cx, cx.one_child(&root, "validation")?, &cracks, &boundaries)?;
     let case = Case {
+        references,
         collision,
         initial_velocities,
         file: file.to_string(),

@@ -36,7 +36,7 @@ pub fn resolved_case_xml(tree: &Element, case_name: &str, case_dir: &Path, parti
 }
 
 fn absolutise_files(el: &mut Element, dir: &Path) {
-    if el.name == "profile" {
+    if el.name == "profile" || el.name == "reference" {
         for (k, v) in el.attrs.iter_mut() {
             if k == "file" {
                 let p = dir.join(&*v);

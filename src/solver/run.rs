@@ -346,6 +346,7 @@ fn run_with<B: SolidBackend>(
     let mut next_out = 0.0f64;
     let mut next_probe = 0.0f64;
     let start = Instant::now();
+    let cpu_start = process_cpu_seconds();
 
     let tables = |t: f64| bc.tables(case, t);
     let force_input = |t: f64, step: u64, reductions: bool| {
@@ -387,6 +388,10 @@ fn run_with<B: SolidBackend>(
         solid.collide(dt);
     }
     let health_every = 200u64;
+    // Something did work on the body since the last output (gravity always does).
+    let mut driven = case.gravity != [0.0, 0.0];
+    let mut energy = EnergyWatch::default();
+    let mut failures_at_output = 0usize;
     loop {
         let finished = t >= case.exec.time_max - eps || converged.is_some();
         let output_due = step == 0 || t >= next_out - eps || finished;
@@ -418,11 +423,26 @@ fn run_with<B: SolidBackend>(
             if let Some(i) = h.non_finite {
                 return Err(diagnose_non_finite(case, p, i, t, step, &writer));
             }
+            check_speed(&h, c_max, p, t, step, &writer)?;
             record_failures(&mut solid, &mut failures, dt, p, &mut fracture_log)?;
             let damping = solid.damping();
             let t_fields = Instant::now();
             let (fields, energies) = solid.fields();
             log::debug!("fields computed in {:.3} s", t_fields.elapsed().as_secs_f64());
+            // Energy may only grow through work: loads, gravity, imposed
+            // velocities; failures (a broken bond with T < 0 can release
+            // non-local energy) also reset the reference.
+            let quiet = !driven && failures.total == failures_at_output;
+            if let Err((e0, t0)) = energy.check(energies.kinetic + energies.strain, t, quiet) {
+                return Err(format!(
+                    "health check failed at step {step}, t = {t:.6e} s: the total energy (kinetic + strain) grew from {e0:.6e} J at t = {t0:.6e} s to {:.6e} J (+{:.2} %) with no load, gravity or imposed velocity acting and no particle failing: the time integration is unstable; usually the time step is above the stable bound (a forced Dt, or DtSafety > 1) or the collision factor K is extreme. Last good snapshot: {}",
+                    energies.kinetic + energies.strain,
+                    100.0 * ((energies.kinetic + energies.strain) / e0 - 1.0),
+                    last(&writer)
+                ));
+            }
+            driven = case.gravity != [0.0, 0.0];
+            failures_at_output = failures.total;
             writer.output(
                 p,
                 fields,
@@ -452,15 +472,21 @@ fn run_with<B: SolidBackend>(
             if finished {
                 break;
             }
-            solid.integrate(&integrate_input(t + 0.5 * dt, 0.5 * dt, dt));
+            let ii = integrate_input(t + 0.5 * dt, 0.5 * dt, dt);
+            driven |= ii.velocity.iter().any(|v| v[0] != 0.0 || v[1] != 0.0);
+            solid.integrate(&ii);
         } else {
-            solid.integrate(&integrate_input(t + 0.5 * dt, dt, dt));
+            let ii = integrate_input(t + 0.5 * dt, dt, dt);
+            driven |= ii.velocity.iter().any(|v| v[0] != 0.0 || v[1] != 0.0);
+            solid.integrate(&ii);
         }
         t = (step + 1) as f64 * dt;
         step += 1;
         solid.bond_sums();
         let want = relax.as_ref().is_some_and(|r| step % r.check_every as u64 == 0);
-        let red = solid.bond_force(&force_input(t, step, want));
+        let fi = force_input(t, step, want);
+        driven |= fi.loads.iter().any(|f| f[0] != 0.0 || f[1] != 0.0);
+        let red = solid.bond_force(&fi);
         if plan.has(Stage::Collision) {
             solid.collide(dt);
         }
@@ -518,13 +544,7 @@ fn run_with<B: SolidBackend>(
                 return Err(diagnose_non_finite(case, p, i, t, step, &writer));
             }
             record_failures(&mut solid, &mut failures, dt, p, &mut fracture_log)?;
-            let (vmax, i) = (h.max_speed, h.fastest);
-            if vmax > c_max {
-                return Err(format!(
-                    "health check failed at step {step}, t = {t:.6e} s: particle {i} (mk {}, at x = {:.4e}, z = {:.4e} m) moves at {vmax:.4e} m/s, faster than the P-wave speed {c_max:.4e} m/s; usually the time step is above the stable bound or a load is far beyond what the material can carry. Last good snapshot: {}",
-                    p.mk[i], p.pos[i][0], p.pos[i][1], last(&writer)
-                ));
-            }
+            check_speed(&h, c_max, p, t, step, &writer)?;
         }
         if let Some(b) = &bar {
             b.set_position(step);
@@ -569,8 +589,12 @@ fn run_with<B: SolidBackend>(
         converged,
         residual,
     };
+    let cpu = match (cpu_start, process_cpu_seconds()) {
+        (Some(a), Some(b)) => format!("{:.3}", b - a),
+        _ => "NaN".to_string(),
+    };
     let text = format!(
-        "status completed\ncase {}\nbackend {}\nparticles {}\nparticle_bonds {}\nsteps {}\ntime {:e}\ndt {:e}\nwall_s {:.3}\nbond_updates_per_s {:.4e}\nrelaxation {}\nresidual {:e}\nfailed_particles {}\nfirst_fracture {}\n",
+        "status completed\ncase {}\nbackend {}\nparticles {}\nparticle_bonds {}\nsteps {}\ntime {:e}\ndt {:e}\nwall_s {:.3}\ncpu_s {cpu}\nparticle_steps_per_s {:.4e}\nbond_updates_per_s {:.4e}\nrelaxation {}\nresidual {:e}\nfailed_particles {}\nfirst_fracture {}\n",
         case.name,
         solid.describe(),
         p.len(),
@@ -579,6 +603,7 @@ fn run_with<B: SolidBackend>(
         t,
         dt,
         wall,
+        p.len() as f64 * step as f64 / wall.max(1e-12),
         summary.bond_updates_per_s(),
         match (&relax, converged) {
             (None, _) => "none".to_string(),
@@ -633,6 +658,65 @@ fn record_failures<B: SolidBackend>(
             );
         }
         log.write(t, step, &idx, tally.total, p)?;
+    }
+    Ok(())
+}
+
+/// CPU time (user + system, all threads) of this process so far, from
+/// `/proc/self/stat` (Linux; clock ticks of 1/100 s); `None` elsewhere.
+pub fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which may hold spaces) in parentheses.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
+/// Relative growth of the total energy that the health check tolerates while
+/// nothing does work: the leapfrog energy measured at output times oscillates
+/// by (omega dt)^2-sized amounts, well below this for the cases here.
+pub const ENERGY_GROWTH_TOLERANCE: f64 = 0.01;
+
+/// Watches the total energy across outputs: while nothing does work on the
+/// body it must not grow beyond [`ENERGY_GROWTH_TOLERANCE`] of its value at
+/// the start of the quiet stretch.
+#[derive(Default)]
+struct EnergyWatch {
+    /// Energy and time at the start of the current quiet stretch.
+    reference: Option<(f64, f64)>,
+    /// Largest energy seen (sets the absolute floor of the test).
+    max_seen: f64,
+}
+
+impl EnergyWatch {
+    /// `quiet`: nothing did work since the previous output. `Err` gives the
+    /// reference energy and its time when the energy grew.
+    fn check(&mut self, e: f64, t: f64, quiet: bool) -> Result<(), (f64, f64)> {
+        self.max_seen = self.max_seen.max(e.abs());
+        match (quiet, self.reference) {
+            (true, Some((e0, t0))) => {
+                if e > e0 * (1.0 + ENERGY_GROWTH_TOLERANCE) + 1e-9 * self.max_seen {
+                    return Err((e0, t0));
+                }
+            }
+            _ => self.reference = Some((e, t)),
+        }
+        Ok(())
+    }
+}
+
+/// Stops the run when a particle moves faster than the fastest wave.
+fn check_speed(h: &crate::backend::Health, c_max: f64, p: &SolidParticles, t: f64, step: u64, w: &RunWriter) -> Result<(), String> {
+    let (vmax, i) = (h.max_speed, h.fastest);
+    if vmax > c_max {
+        return Err(format!(
+            "health check failed at step {step}, t = {t:.6e} s: particle {i} (mk {}, at x = {:.4e}, z = {:.4e} m) moves at {vmax:.4e} m/s, faster than the P-wave speed {c_max:.4e} m/s; usually the time step is above the stable bound or a load is far beyond what the material can carry. Last good snapshot: {}",
+            p.mk[i],
+            p.pos[i][0],
+            p.pos[i][1],
+            last(w)
+        ));
     }
     Ok(())
 }

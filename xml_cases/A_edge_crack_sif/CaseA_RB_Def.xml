@@ -51,4 +51,7 @@
             <parameter key="DtSafety" value="0.8" comment="fraction of the stable LPM time step" />
         </parameters>
     </execution>
+    <validation>
+        <reference name="K_I" quantity="sif" crack="edge" value="0.7660e6" tolerance="0.02" units_comment="Pa m^0.5" source="Tada F(0.2) = 1.36666, paper Eq. 22; issue: within 2 % at Dp = 0.05 mm" />
+    </validation>
 </case>

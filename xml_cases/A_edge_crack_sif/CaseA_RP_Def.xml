@@ -51,4 +51,7 @@
             <parameter key="DtSafety" value="0.8" comment="fraction of the stable LPM time step" />
         </parameters>
     </execution>
+    <validation>
+        <reference name="K_I" quantity="sif" crack="edge" value="0.7660e6" units_comment="Pa m^0.5" source="Tada F(0.2) = 1.36666, paper Eq. 22 (RP with Eq. 5 stays visibly off: paper Fig. 5)" />
+    </validation>
 </case>

@@ -56,4 +56,7 @@
             <parameter key="DtSafety" value="0.8" />
         </parameters>
     </execution>
+    <validation>
+        <reference name="sigma_crit" quantity="reaction_stress_at_first_fracture" boundary="right" value="2.666e6" tolerance="0.10" units_comment="Pa" source="K_IC / (F(0.12) sqrt(pi a)), paper Eq. 23; issue: within 10 % at Dp = 5 mm" />
+    </validation>
 </case>

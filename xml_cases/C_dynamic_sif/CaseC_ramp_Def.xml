@@ -53,4 +53,8 @@
             <parameter key="DtSafety" value="0.8" />
         </parameters>
     </execution>
+    <validation>
+        <reference name="K_I(t) Eq. 6" quantity="sif_history" crack="edge" file="freund_curve.csv" x_column="t_over_tc" y_column="ramp" x_scale="3.36445e-4" y_scale="${sigma}*0.2*1.41421356" from="1.3" to="3" norm="max" tolerance="0.05" comment="x: t_c = H / c1; y: sigma* sqrt(H), sigma* = a fifth of the traction at t_c" source="Freund, one incident wave, Duhamel integral of the step; issue: within 5 % for t/t_c in [1.3, 3]" />
+        <reference name="K_I(t) sigma_n" quantity="sif_history" crack="edge" estimator="sigma_n" file="freund_curve.csv" x_column="t_over_tc" y_column="ramp" x_scale="3.36445e-4" y_scale="${sigma}*0.2*1.41421356" from="1.3" to="3" norm="max" tolerance="0.05" source="Freund, one incident wave" />
+    </validation>
 </case>

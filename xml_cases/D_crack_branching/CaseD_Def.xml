@@ -55,4 +55,7 @@
             <parameter key="DtSafety" value="0.8" />
         </parameters>
     </execution>
+    <validation>
+        <reference name="initiation" quantity="first_fracture_time" value="11e-6" tolerance="0.20" units_comment="s" source="paper 3.3 (two-wave Freund estimate 10.7 us); issue: within 20 %" />
+    </validation>
 </case>

@@ -59,4 +59,7 @@
             <parameter key="DtSafety" value="0.8" />
         </parameters>
     </execution>
+    <validation>
+        <reference name="K_I" quantity="sif" crack="notch" value="0.52204" tolerance="0.02" units_comment="Pa m^0.5" source="paper Eq. 30 (span 4 W); paper Table 1: -1.22 % at Dp = 0.5 mm" />
+    </validation>
 </case>

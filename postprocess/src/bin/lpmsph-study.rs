@@ -1,0 +1,420 @@
+//! `lpmsph-study CASE.xml --dp A,B,C,...`: runs a case at several
+//! resolutions (and backends, precisions), measures every run against the
+//! references the case declares in `<validation>`, and writes
+//!
+//! - `study.csv`: one row per run and reference (resolution, particles, steps,
+//!   wall time, CPU use, throughput, measured value, error, pass/fail);
+//! - `orders.csv`: the observed order of convergence of each reference (slope
+//!   of ln|error| against ln Dp), per backend and precision;
+//! - `error_vs_dp.png`, `error_vs_wall.png`: |error| against Dp and against
+//!   wall time (log-log);
+//! - `study.summary`, last, when every run finished (a study without it is
+//!   incomplete).
+//!
+//! Each run is `gencase CASE.xml OUT/runs/NAME --var dp=...` then
+//! `lpmsph-solver`, the binaries next to this one, as a user would run them.
+
+use clap::Parser;
+use lpmsph::case::{read_case, Reference};
+use lpmsph_postprocess::study::{measure, observed_order, summary, summary_value, Measured};
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+/// Error against resolution and run time for one case.
+#[derive(Parser, Debug)]
+#[command(version, about = "Runs a case over resolutions, backends and precisions and reports its error against the references of <validation> (lpmsph)")]
+struct Args {
+    /// The case (XML with a <vars> entry for the resolution).
+    case: PathBuf,
+    /// Resolutions Dp [m], comma separated (the value of the variable --dp-var).
+    #[arg(long, value_delimiter = ',', required = true)]
+    dp: Vec<f64>,
+    /// The case variable that sets Dp.
+    #[arg(long, default_value = "dp")]
+    dp_var: String,
+    /// Other variables for every run, NAME=VALUE (repeatable), as for gencase.
+    #[arg(long = "var")]
+    vars: Vec<String>,
+    /// Backends, comma separated: cpu, gpu.
+    #[arg(long, value_delimiter = ',', default_value = "cpu")]
+    backends: Vec<String>,
+    /// Precisions, comma separated: f32, f64 (f64 runs on the CPU only).
+    #[arg(long, value_delimiter = ',', default_value = "f32")]
+    precisions: Vec<String>,
+    /// Solver threads (0: all cores).
+    #[arg(long, default_value_t = 1)]
+    threads: usize,
+    /// Output directory (default: study_<case name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Delete each run's snapshots (data/, vtk/) once it is measured.
+    #[arg(long)]
+    clean: bool,
+}
+
+/// One run of the study.
+struct Row {
+    dp: f64,
+    backend: String,
+    precision: String,
+    particles: usize,
+    steps: u64,
+    wall: f64,
+    cpu: f64,
+    particle_steps: f64,
+    bond_updates: f64,
+    results: Vec<Result<Measured, String>>,
+    failed: Option<String>,
+}
+
+fn sibling(name: &str) -> Result<PathBuf, String> {
+    let exe = std::env::current_exe().map_err(|e| format!("cannot locate lpmsph-study: {e}"))?;
+    let p = exe.with_file_name(name);
+    if p.exists() {
+        Ok(p)
+    } else {
+        Err(format!(
+            "{}: not found next to lpmsph-study (build the workspace: cargo build --release --workspace)",
+            p.display()
+        ))
+    }
+}
+
+/// Runs a command; `Err` holds its last stderr line.
+fn run_tool(cmd: &mut Command, what: &str) -> Result<(), String> {
+    let out = cmd.output().map_err(|e| format!("{what}: cannot start: {e}"))?;
+    if out.status.success() {
+        return Ok(());
+    }
+    let err = String::from_utf8_lossy(&out.stderr);
+    Err(err.lines().last().unwrap_or("failed without a message").trim().to_string())
+}
+
+fn num(s: &[(String, String)], key: &str) -> f64 {
+    summary_value(s, key).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN)
+}
+
+fn csv_text(case: &str, refs: &[Reference], rows: &[Row]) -> String {
+    let mut s = String::from(
+        "case,dp [m],backend,precision,particles,steps,wall [s],cpu_use [-],particle_steps_per_s,bond_updates_per_s,reference,quantity,measured,target,error [-],worst_at,samples,tolerance [-],pass\n",
+    );
+    for r in rows {
+        for (k, re) in refs.iter().enumerate() {
+            let head = format!(
+                "{case},{:e},{},{},{},{},{:.3},{:.3},{:.4e},{:.4e},{},{}",
+                r.dp,
+                r.backend,
+                r.precision,
+                r.particles,
+                r.steps,
+                r.wall,
+                r.cpu / r.wall,
+                r.particle_steps,
+                r.bond_updates,
+                re.name,
+                re.quantity.keyword()
+            );
+            let tol = re.tolerance.map(|t| t.to_string()).unwrap_or_default();
+            let cells = match (&r.failed, r.results.get(k)) {
+                (Some(e), _) => format!(",,,,,,{tol},run failed: {}", e.replace(',', ";")),
+                (None, Some(Ok(m))) => {
+                    let (at, n) = m.worst_at.map(|(x, n)| (format!("{x:.6e}"), n.to_string())).unwrap_or_default();
+                    let pass = match re.tolerance {
+                        Some(t) => if m.error.abs() <= t { "yes" } else { "no" }.to_string(),
+                        None => String::new(),
+                    };
+                    format!(",{:.6e},{:.6e},{:+.6e},{at},{n},{tol},{pass}", m.value, m.target, m.error)
+                }
+                (None, Some(Err(e))) => format!(",,,,,,{tol},not measured: {}", e.replace(',', ";")),
+                (None, None) => format!(",,,,,,{tol},"),
+            };
+            s.push_str(&head);
+            s.push_str(&cells);
+            s.push('\n');
+        }
+        if refs.is_empty() {
+            s.push_str(&format!(
+                "{case},{:e},{},{},{},{},{:.3},{:.3},{:.4e},{:.4e},,,,,,,,,{}\n",
+                r.dp,
+                r.backend,
+                r.precision,
+                r.particles,
+                r.steps,
+                r.wall,
+                r.cpu / r.wall,
+                r.particle_steps,
+                r.bond_updates,
+                r.failed.as_deref().map(|e| format!("run failed: {}", e.replace(',', ";"))).unwrap_or_default()
+            ));
+        }
+    }
+    s
+}
+
+/// (series label, points (x, |error|)) for every reference, backend and precision.
+fn series(refs: &[Reference], rows: &[Row], x: impl Fn(&Row) -> f64) -> Vec<(String, Vec<(f64, f64)>)> {
+    let mut out: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    for (k, re) in refs.iter().enumerate() {
+        for r in rows {
+            let Some(Ok(m)) = r.results.get(k) else { continue };
+            if !(m.error.is_finite() && m.error != 0.0) {
+                continue;
+            }
+            let label = format!("{} ({} {})", re.name, r.backend, r.precision);
+            match out.iter_mut().find(|s| s.0 == label) {
+                Some(s) => s.1.push((x(r), m.error.abs())),
+                None => out.push((label, vec![(x(r), m.error.abs())])),
+            }
+        }
+    }
+    for s in &mut out {
+        s.1.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    out
+}
+
+/// A log-log plot of |error| with one line per series and the tolerance bands.
+fn plot(path: &Path, title: &str, xlabel: &str, data: &[(String, Vec<(f64, f64)>)], bands: &[(String, f64)]) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let all: Vec<(f64, f64)> = data.iter().flat_map(|s| s.1.iter().copied()).collect();
+    if all.is_empty() {
+        return Err(format!("{}: no finite, non-zero error to plot", path.display()));
+    }
+    let (mut x0, mut x1) = all.iter().fold((f64::INFINITY, 0.0f64), |a, p| (a.0.min(p.0), a.1.max(p.0)));
+    let (mut y0, mut y1) = all.iter().fold((f64::INFINITY, 0.0f64), |a, p| (a.0.min(p.1), a.1.max(p.1)));
+    for (_, t) in bands {
+        y0 = y0.min(*t);
+        y1 = y1.max(*t);
+    }
+    if x1 <= x0 {
+        x0 /= 2.0;
+        x1 *= 2.0;
+    }
+    // Whole decades in y, so that the log axis has labelled ticks.
+    (x0, x1) = (x0 / 1.3, x1 * 1.3);
+    (y0, y1) = (10f64.powf((y0 * 0.9).log10().floor()), 10f64.powf((y1 * 1.1).log10().ceil()));
+    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc(xlabel)
+        .y_desc("|relative error|")
+        .x_labels(10)
+        .y_labels(12)
+        .x_label_formatter(&|x| format!("{x:.1e}"))
+        .y_label_formatter(&|y| format!("{y:.1e}"))
+        .label_style(("sans-serif", 15))
+        .draw()
+        .map_err(|e| err(&e))?;
+    let colours = [RED, BLUE, GREEN, MAGENTA, CYAN, BLACK, RGBColor(230, 130, 0), RGBColor(120, 60, 160)];
+    for (k, (name, pts)) in data.iter().enumerate() {
+        let c = colours[k % colours.len()];
+        chart
+            .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2)))
+            .map_err(|e| err(&e))?
+            .label(name.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        chart
+            .draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))
+            .map_err(|e| err(&e))?;
+    }
+    for (k, (name, t)) in bands.iter().enumerate() {
+        let c = colours[(data.len() + k) % colours.len()].mix(0.6);
+        chart
+            .draw_series(LineSeries::new([(x0, *t), (x1, *t)], c.stroke_width(1)))
+            .map_err(|e| err(&e))?
+            .label(format!("tolerance {name}"))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(1)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .draw()
+        .map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))
+}
+
+fn run(a: &Args) -> Result<bool, String> {
+    for b in &a.backends {
+        if b != "cpu" && b != "gpu" {
+            return Err(format!("--backends: '{b}' is not a backend (expected cpu or gpu)"));
+        }
+    }
+    for p in &a.precisions {
+        if p != "f32" && p != "f64" {
+            return Err(format!("--precisions: '{p}' is not a precision (expected f32 or f64)"));
+        }
+    }
+    if let Some(d) = a.dp.iter().find(|d| !(**d > 0.0 && d.is_finite())) {
+        return Err(format!("--dp: {d} is not a positive resolution"));
+    }
+    let mut overrides: Vec<(String, String)> = Vec::new();
+    for v in &a.vars {
+        let (k, x) = v.split_once('=').ok_or_else(|| format!("--var {v}: expected NAME=VALUE"))?;
+        overrides.push((k.trim().into(), x.trim().into()));
+    }
+    // Read the case once (at the first resolution) for its name and references.
+    let mut first = overrides.clone();
+    first.push((a.dp_var.clone(), a.dp[0].to_string()));
+    let case = read_case(&a.case, &first).map_err(|e| e.to_string())?;
+    if !case.vars.iter().any(|(k, _)| *k == a.dp_var) {
+        return Err(format!("{}: no <var name=\"{}\"> sets the resolution (use --dp-var)", a.case.display(), a.dp_var));
+    }
+    let refs = case.references.clone();
+    let out = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("study_{}", case.name)));
+    std::fs::create_dir_all(out.join("runs")).map_err(|e| format!("{}: {e}", out.display()))?;
+    for stale in ["study.summary", "study.csv", "orders.csv", "error_vs_dp.png", "error_vs_wall.png"] {
+        let _ = std::fs::remove_file(out.join(stale));
+    }
+    let (gencase, solver) = (sibling("gencase")?, sibling("lpmsph-solver")?);
+    if refs.is_empty() {
+        lpmsph::say!("{}: no <validation> references: the study reports cost only", a.case.display());
+    }
+    let mut rows = Vec::new();
+    for &dp in &a.dp {
+        for backend in &a.backends {
+            for precision in &a.precisions {
+                if backend == "gpu" && precision == "f64" {
+                    lpmsph::say!("dp = {dp:e}: gpu f64 skipped (the GPU kernels are float32)");
+                    continue;
+                }
+                let name = format!("dp{dp:e}_{backend}_{precision}");
+                let dir = out.join("runs").join(&name);
+                let mut g = Command::new(&gencase);
+                g.arg(&a.case).arg(&dir).arg("--quiet").arg("--var").arg(format!("{}={dp}", a.dp_var));
+                for v in &a.vars {
+                    g.arg("--var").arg(v);
+                }
+                run_tool(&mut g, "gencase")?;
+                let mut s = Command::new(&solver);
+                s.arg(&dir)
+                    .args(["--quiet", "--backend", backend, "--precision", precision, "--threads"])
+                    .arg(a.threads.to_string());
+                let mut row = Row {
+                    dp,
+                    backend: backend.clone(),
+                    precision: precision.clone(),
+                    particles: 0,
+                    steps: 0,
+                    wall: f64::NAN,
+                    cpu: f64::NAN,
+                    particle_steps: f64::NAN,
+                    bond_updates: f64::NAN,
+                    results: Vec::new(),
+                    failed: None,
+                };
+                match run_tool(&mut s, "lpmsph-solver") {
+                    Err(e) => {
+                        lpmsph::say!("{name}: the solver failed: {e}");
+                        row.failed = Some(e);
+                    }
+                    Ok(()) => {
+                        let sm = summary(&dir)?;
+                        row.particles = num(&sm, "particles") as usize;
+                        row.steps = num(&sm, "steps") as u64;
+                        row.wall = num(&sm, "wall_s");
+                        row.cpu = num(&sm, "cpu_s");
+                        row.particle_steps = num(&sm, "particle_steps_per_s");
+                        row.bond_updates = num(&sm, "bond_updates_per_s");
+                        row.results = refs.iter().map(|r| measure(r, &dir, &dir)).collect();
+                        let mut line = format!("{name}: {} particles, {} steps, {:.2} s", row.particles, row.steps, row.wall);
+                        for (r, m) in refs.iter().zip(&row.results) {
+                            match m {
+                                Ok(m) => line.push_str(&format!("; {} error {:+.3} %", r.name, 100.0 * m.error)),
+                                Err(e) => line.push_str(&format!("; {}: {e}", r.name)),
+                            }
+                        }
+                        lpmsph::say!("{line}");
+                    }
+                }
+                if a.clean {
+                    let _ = std::fs::remove_dir_all(dir.join("data"));
+                    let _ = std::fs::remove_dir_all(dir.join("vtk"));
+                }
+                rows.push(row);
+                // Rewritten after every run: a study stopped half-way keeps what it measured.
+                lpmsph::io::write_atomic(&out.join("study.csv"), csv_text(&case.name, &refs, &rows).as_bytes())
+                    .map_err(|e| format!("{}: {e}", out.join("study.csv").display()))?;
+            }
+        }
+    }
+    // Observed orders per reference, backend and precision.
+    let mut orders = String::from("reference,backend,precision,resolutions,observed_order\n");
+    let mut order_lines = Vec::new();
+    for (k, re) in refs.iter().enumerate() {
+        for backend in &a.backends {
+            for precision in &a.precisions {
+                let (d, e): (Vec<f64>, Vec<f64>) = rows
+                    .iter()
+                    .filter(|r| &r.backend == backend && &r.precision == precision)
+                    .filter_map(|r| match r.results.get(k) {
+                        Some(Ok(m)) => Some((r.dp, m.error)),
+                        _ => None,
+                    })
+                    .unzip();
+                if d.is_empty() {
+                    continue;
+                }
+                let p = observed_order(&d, &e);
+                let shown = p.map(|p| format!("{p:.3}")).unwrap_or_else(|| "n/a".into());
+                orders.push_str(&format!("{},{backend},{precision},{},{shown}\n", re.name, d.len()));
+                order_lines.push(format!("{} ({backend} {precision}): observed order {shown} over {} resolutions", re.name, d.len()));
+            }
+        }
+    }
+    lpmsph_postprocess::write_text(&out.join("orders.csv"), &orders)?;
+    let mut made = Vec::new();
+    if !refs.is_empty() {
+        plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular())
+            .map_err(|_| "cannot load the embedded DejaVu Sans font".to_string())?;
+        let bands: Vec<(String, f64)> = refs.iter().filter_map(|r| r.tolerance.map(|t| (r.name.clone(), t))).collect();
+        let by_dp = series(&refs, &rows, |r| r.dp);
+        let by_wall = series(&refs, &rows, |r| r.wall);
+        if !by_dp.is_empty() {
+            plot(&out.join("error_vs_dp.png"), &format!("{}: error against resolution", case.name), "Dp [m]", &by_dp, &bands)?;
+            plot(&out.join("error_vs_wall.png"), &format!("{}: error against run time", case.name), "wall time [s]", &by_wall, &bands)?;
+            made.extend(["error_vs_dp.png", "error_vs_wall.png"]);
+        }
+    }
+    let failed = rows.iter().filter(|r| r.failed.is_some()).count();
+    let mut text = format!(
+        "status {}\ncase {}\nfile {}\nruns {}\nfailed_runs {failed}\n",
+        if failed == 0 { "completed" } else { "completed with failed runs" },
+        case.name,
+        a.case.display(),
+        rows.len()
+    );
+    for l in &order_lines {
+        text.push_str(&format!("order {l}\n"));
+        lpmsph::say!("{l}");
+    }
+    lpmsph::io::write_atomic(&out.join("study.summary"), text.as_bytes()).map_err(|e| format!("{}: {e}", out.display()))?;
+    lpmsph::say!(
+        "wrote {}/study.csv, orders.csv{}{}",
+        out.display(),
+        if made.is_empty() { "" } else { ", " },
+        made.join(", ")
+    );
+    Ok(failed == 0)
+}
+
+fn main() -> ExitCode {
+    match run(&Args::parse()) {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => {
+            eprintln!("lpmsph-study: error: some runs failed (see study.csv)");
+            ExitCode::FAILURE
+        }
+        Err(e) => lpmsph_postprocess::finish("lpmsph-study", Err(e)),
+    }
+}

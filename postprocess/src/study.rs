@@ -1,0 +1,212 @@
+//! Error against resolution and run time: measuring a run against the
+//! references its case declares (`<validation>`), and the observed order of
+//! convergence over a set of runs. Used by `lpmsph-study`.
+
+use crate::{load_run, read_snapshot};
+use lpmsph::case::{Norm, Quantity, Reference, Target};
+use lpmsph::fracture::{crack_fronts, stress_intensity};
+use std::path::Path;
+
+/// A run measured against one reference.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measured {
+    /// The measured value (for a curve: the measured value at the worst sample).
+    pub value: f64,
+    /// The reference value (for a curve: the reference at the worst sample).
+    pub target: f64,
+    /// Relative error: measured / target - 1 for a value; the curve norm
+    /// (max or L2, not signed) for a curve.
+    pub error: f64,
+    /// For a curve: x of the worst sample \[SI\] and the number of samples compared.
+    pub worst_at: Option<(f64, usize)>,
+}
+
+/// Key-value lines of a `Run.summary`.
+pub fn summary(dir: &Path) -> Result<Vec<(String, String)>, String> {
+    let path = dir.join("Run.summary");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e} (did the run complete?)", path.display()))?;
+    Ok(text
+        .lines()
+        .filter_map(|l| l.split_once(' ').map(|(k, v)| (k.to_string(), v.trim().to_string())))
+        .collect())
+}
+
+/// One value of a `Run.summary` (see [`summary`]).
+pub fn summary_value(s: &[(String, String)], key: &str) -> Option<String> {
+    s.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone())
+}
+
+/// Time of the first failure from `Run.summary` (`first_fracture t T step S particle P`).
+fn first_fracture_time(dir: &Path) -> Result<f64, String> {
+    let s = summary(dir)?;
+    let v = summary_value(&s, "first_fracture").unwrap_or_default();
+    let mut w = v.split_whitespace();
+    match (w.next(), w.next().and_then(|t| t.parse::<f64>().ok())) {
+        (Some("t"), Some(t)) => Ok(t),
+        _ => Err(format!("{}: no particle failed in this run", dir.join("Run.summary").display())),
+    }
+}
+
+/// Linear interpolation of a curve with increasing x (clamped at the ends).
+pub fn interpolate(points: &[(f64, f64)], x: f64) -> f64 {
+    let k = points.partition_point(|p| p.0 < x);
+    if k == 0 {
+        return points[0].1;
+    }
+    if k == points.len() {
+        return points[k - 1].1;
+    }
+    let (a, b) = (points[k - 1], points[k]);
+    a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0)
+}
+
+/// Compares samples (x, y) with a reference curve over [from, to].
+pub fn curve_error(samples: &[(f64, f64)], points: &[(f64, f64)], from: f64, to: f64, norm: Norm) -> Result<Measured, String> {
+    let inside: Vec<(f64, f64, f64)> = samples
+        .iter()
+        .filter(|s| s.0 >= from && s.0 <= to)
+        .map(|&(x, y)| (x, y, interpolate(points, x)))
+        .collect();
+    if inside.is_empty() {
+        return Err(format!("no sample between x = {from:e} and {to:e}: is TimeMax or TimeOut too coarse?"));
+    }
+    let mut worst = (0.0f64, inside[0]);
+    for &s in &inside {
+        let e = s.1 / s.2 - 1.0;
+        if e.abs() > worst.0.abs() || !e.is_finite() {
+            worst = (e, s);
+        }
+    }
+    let error = match norm {
+        Norm::Max => worst.0.abs(),
+        Norm::L2 => {
+            let num: f64 = inside.iter().map(|s| (s.1 - s.2).powi(2)).sum();
+            let den: f64 = inside.iter().map(|s| s.2 * s.2).sum();
+            (num / den).sqrt()
+        }
+    };
+    Ok(Measured {
+        value: worst.1 .1,
+        target: worst.1 .2,
+        error,
+        worst_at: Some((worst.1 .0, inside.len())),
+    })
+}
+
+/// Measures the run in `run_dir` (prepared by gencase in `case_dir`) against `r`.
+pub fn measure(r: &Reference, run_dir: &Path, case_dir: &Path) -> Result<Measured, String> {
+    let scalar = |m: f64| -> Result<Measured, String> {
+        let Target::Value(t) = r.target else {
+            return Err(format!("reference '{}': a {} is compared with value=, not a curve", r.name, r.quantity.keyword()));
+        };
+        Ok(Measured {
+            value: m,
+            target: t,
+            error: if t == 0.0 { m } else { m / t - 1.0 },
+            worst_at: None,
+        })
+    };
+    match &r.quantity {
+        Quantity::Sif { crack, sigma_n } | Quantity::SifHistory { crack, sigma_n } => {
+            let run = load_run(run_dir, case_dir)?;
+            let fronts = crack_fronts(&run.case, &run.particles);
+            let front = fronts
+                .iter()
+                .find(|f| f.crack.name == run.case.cracks[*crack].name)
+                .ok_or_else(|| format!("{}: crack {crack} has no crack-front particle", case_dir.display()))?;
+            let k_of = |s: &lpmsph::io::snapshot::Snapshot| {
+                let k = stress_intensity(front, &s.fields, run.particles.dp);
+                if *sigma_n {
+                    k.k_i_sigma_n
+                } else {
+                    k.k_i
+                }
+            };
+            if let Target::Curve { points, from, to, norm } = &r.target {
+                let mut samples = Vec::with_capacity(run.snapshots.len());
+                for p in &run.snapshots {
+                    let s = read_snapshot(&run, p)?;
+                    samples.push((s.time, k_of(&s)));
+                }
+                curve_error(&samples, points, *from, *to, *norm)
+            } else {
+                let s = read_snapshot(&run, run.snapshots.last().expect("load_run checks"))?;
+                scalar(k_of(&s))
+            }
+        }
+        Quantity::FirstFractureTime => scalar(first_fracture_time(run_dir)?),
+        Quantity::ReactionStressAtFirstFracture { boundary } => {
+            let t_f = first_fracture_time(run_dir)?;
+            let case = lpmsph::case::read_case(&case_dir.join("case.xml"), &[]).map_err(|e| e.to_string())?;
+            let name = &case.boundaries[*boundary].name;
+            let path = run_dir.join("Reactions.csv");
+            let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            let mut lines = text.lines();
+            let head: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+            let col = format!("{name} sigma_n [Pa]");
+            let c = head
+                .iter()
+                .position(|h| *h == col)
+                .ok_or_else(|| format!("{}: no column '{col}'", path.display()))?;
+            let rows: Vec<(f64, f64)> = lines
+                .filter_map(|l| {
+                    let v: Vec<&str> = l.split(',').collect();
+                    Some((v.first()?.parse().ok()?, v.get(c)?.parse().ok()?))
+                })
+                .collect();
+            if rows.len() < 2 || rows[rows.len() - 1].0 < t_f {
+                return Err(format!("{}: no reaction sample after the first fracture at t = {t_f:e} s", path.display()));
+            }
+            scalar(interpolate(&rows, t_f))
+        }
+    }
+}
+
+/// Observed order of convergence: the least-squares slope of ln|error|
+/// against ln Dp, over the runs with a finite, non-zero error (at least 2).
+pub fn observed_order(dp: &[f64], error: &[f64]) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = dp
+        .iter()
+        .zip(error)
+        .filter(|(d, e)| **d > 0.0 && e.is_finite() && **e != 0.0)
+        .map(|(d, e)| (d.ln(), e.abs().ln()))
+        .collect();
+    let distinct = pts.iter().map(|p| p.0.to_bits()).collect::<std::collections::BTreeSet<_>>().len();
+    if distinct < 2 {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let (mx, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    Some(sxy / sxx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn order_of_a_power_law_is_its_exponent() {
+        let dp = [0.4, 0.2, 0.1, 0.05];
+        let e: Vec<f64> = dp.iter().map(|d: &f64| 3.0 * d.powf(1.5)).collect();
+        assert!((observed_order(&dp, &e).unwrap() - 1.5).abs() < 1e-12);
+        // Signs do not matter, zero errors are left out, one resolution gives none.
+        let e2 = [-e[0], e[1], 0.0, -e[3]];
+        assert!((observed_order(&dp, &e2).unwrap() - 1.5).abs() < 1e-12);
+        assert_eq!(observed_order(&[0.1, 0.1], &[0.2, 0.3]), None);
+    }
+
+    #[test]
+    fn curve_errors_interpolate_the_reference() {
+        let points = [(0.0, 0.0), (1.0, 2.0), (2.0, 2.0)];
+        assert_eq!(interpolate(&points, 0.25), 0.5);
+        assert_eq!(interpolate(&points, 5.0), 2.0);
+        let samples = [(0.5, 1.1), (1.5, 1.9), (3.0, 100.0)];
+        let m = curve_error(&samples, &points, 0.5, 2.0, Norm::Max).unwrap();
+        assert!((m.error - 0.1).abs() < 1e-12 && m.worst_at == Some((0.5, 2)));
+        let l2 = curve_error(&samples, &points, 0.5, 2.0, Norm::L2).unwrap();
+        assert!((l2.error - (0.02f64 / 5.0).sqrt()).abs() < 1e-12);
+        assert!(curve_error(&samples, &points, 2.5, 2.9, Norm::Max).is_err());
+    }
+}
