@@ -95,3 +95,45 @@ pub fn fit_plane(pts: &[[f64; 2]], f: &[f64]) -> (f64, f64, f64) {
     let c2 = (szf * sxx - sxf * sxz) / det;
     (mf - c1 * mx - c2 * mz, c1, c2)
 }
+
+/// Runs the uniaxial plate (`xml_cases/uniaxial_tension`, sigma0 = 1e5 Pa,
+/// E = 1 GPa) and returns (sxx/s0, szz/s0, E_meas/E, nu_meas/nu).
+pub fn uniaxial(model: &str, nu: f64, precision: &str) -> (f64, f64, f64, f64) {
+    let name = format!("uniaxial_{model}_{nu}_{precision}");
+    let d = pipeline(
+        "xml_cases/uniaxial_tension/Uniaxial_Def.xml",
+        &name,
+        &[("nu", &nu.to_string()), ("model", model), ("dp", "1.25e-3")],
+        &["--precision", precision],
+    );
+    let summary = std::fs::read_to_string(d.join("Run.summary")).unwrap();
+    assert!(summary.contains("relaxation converged"), "{summary}");
+    let (p, s) = last_state(&d);
+    // Interior: the central half in x and z.
+    let idx: Vec<usize> = (0..p.len())
+        .filter(|&i| (0.05..=0.15).contains(&p.pos[i][0]) && (0.025..=0.075).contains(&p.pos[i][1]))
+        .collect();
+    let pts: Vec<[f64; 2]> = idx.iter().map(|&i| p.pos[i]).collect();
+    let ux: Vec<f64> = idx.iter().map(|&i| s.fields.u[i][0]).collect();
+    let uz: Vec<f64> = idx.iter().map(|&i| s.fields.u[i][1]).collect();
+    let (_, exx, _) = fit_plane(&pts, &ux);
+    let (_, _, ezz) = fit_plane(&pts, &uz);
+    let n = idx.len() as f64;
+    let sxx = idx.iter().map(|&i| s.fields.stress[i][0]).sum::<f64>() / n;
+    let szz = idx.iter().map(|&i| s.fields.stress[i][1]).sum::<f64>() / n;
+    // Hooke's law in the plane with the measured interior stresses and strains:
+    // E' exx + nu' szz = sxx and E' ezz + nu' sxx = szz, solved for (E', nu').
+    // Plane stress: E = E', nu = nu'. Plane strain: nu = nu'/(1 + nu'), E = E'(1 - nu^2).
+    let det = exx * sxx - szz * ezz;
+    let ep = (sxx * sxx - szz * szz) / det;
+    let nup = (exx * szz - ezz * sxx) / det;
+    let (e_meas, nu_meas) = match model {
+        "plane_stress" => (ep, nup),
+        _ => {
+            let nu3 = nup / (1.0 + nup);
+            (ep * (1.0 - nu3 * nu3), nu3)
+        }
+    };
+    (sxx / 1e5, szz / 1e5, e_meas / 1e9, nu_meas / nu)
+}
+

@@ -53,5 +53,6 @@
     </execution>
     <validation>
         <reference name="K_I" quantity="sif" crack="edge" value="0.7660e6" tolerance="0.02" units_comment="Pa m^0.5" source="Tada F(0.2) = 1.36666, paper Eq. 22; issue: within 2 % at Dp = 0.05 mm" />
+        <reference name="K_I sigma_n" quantity="sif" crack="edge" estimator="sigma_n" value="0.7660e6" units_comment="Pa m^0.5" source="Tada F(0.2) = 1.36666, paper Eq. 22" />
     </validation>
 </case>

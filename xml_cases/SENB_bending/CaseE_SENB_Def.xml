@@ -61,5 +61,6 @@
     </execution>
     <validation>
         <reference name="K_I" quantity="sif" crack="notch" value="0.52204" tolerance="0.02" units_comment="Pa m^0.5" source="paper Eq. 30 (span 4 W); paper Table 1: -1.22 % at Dp = 0.5 mm" />
+        <reference name="K_I sigma_n" quantity="sif" crack="notch" estimator="sigma_n" value="0.52204" units_comment="Pa m^0.5" source="paper Eq. 30" />
     </validation>
 </case>

@@ -10,6 +10,8 @@
     <casedef>
         <vars>
             <var name="dp" value="1e-3" units_comment="m" />
+            <var name="vx" value="0.5" units_comment="m/s" />
+            <var name="vz" value="-1" units_comment="m/s" comment="the stability suite drops it at -100 m/s" />
         </vars>
         <constantsdef>
             <gravity x="0" y="0" z="-9.81" units_comment="m/s^2" />
@@ -42,7 +44,7 @@
         </solids>
         <collisions K="1200" comment="paper 3.4.1 value" />
         <initials>
-            <velocity mk="1" x="0.5" z="-1" units_comment="m/s" />
+            <velocity mk="1" x="${vx}" z="${vz}" units_comment="m/s" />
         </initials>
     </casedef>
     <execution>
