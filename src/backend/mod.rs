@@ -7,6 +7,7 @@
 //! asked for, failures, fields, samples, health) wait for the device.
 
 pub mod cpu;
+pub mod cpu_fluid;
 pub mod gpu;
 
 use crate::stages::bond::principal_stresses;

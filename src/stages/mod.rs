@@ -8,8 +8,12 @@
 //! 3. `integrate`: v += dt a (half a kick on output steps, with the state
 //!    written between the halves), kinematic constraints, u += dt v;
 //! 4. `stress` (outputs and probes only): virial stress, sigma_1, strain energy.
+//!
+//! The fluid's pair physics (kernels, equation of state, continuity and
+//! momentum terms of WCSPH) is in [`sph`].
 
 pub mod bond;
 pub mod plan;
+pub mod sph;
 
 pub use plan::{Stage, StagePlan};

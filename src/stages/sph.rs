@@ -1,0 +1,346 @@
+//! Weakly-compressible SPH (DualSPHysics conventions, paper 2.2 and
+//! `wcsph-formulation.md`): smoothing kernels, the Tait equation of state and
+//! the pair terms of the continuity and momentum equations, for one pair of
+//! particles. The loops over particles and neighbours live in the backends.
+//!
+//! Notation: `r_ij = r_i - r_j`, `v_ij = v_i - v_j`, `F(r) = (1/r) dW/dr`
+//! (negative), so that `grad_i W_ij = F r_ij`; `eta^2 = 0.01 h^2`.
+
+/// Smoothing kernel, 2D, support radius 2h.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KernelKind {
+    /// Wendland C2 (the paper's and DualSPHysics' default).
+    Wendland,
+    /// Cubic spline (with Monaghan's tensile correction, as DualSPHysics).
+    Cubic,
+}
+
+impl KernelKind {
+    /// Keyword in the case file.
+    pub fn name(self) -> &'static str {
+        match self {
+            KernelKind::Wendland => "wendland",
+            KernelKind::Cubic => "cubic",
+        }
+    }
+}
+
+/// A kernel with its smoothing length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Kernel {
+    /// Which kernel.
+    pub kind: KernelKind,
+    /// Smoothing length h \[m\].
+    pub h: f64,
+    /// Normalisation aD \[1/m^2\].
+    pub ad: f64,
+    /// Tensile-correction reference 1 / W(dp) (cubic only, else 0).
+    pub inv_w_dp: f64,
+}
+
+impl Kernel {
+    /// The 2D kernel of smoothing length `h` for particle spacing `dp`.
+    pub fn new(kind: KernelKind, h: f64, dp: f64) -> Self {
+        let pi = std::f64::consts::PI;
+        let ad = match kind {
+            KernelKind::Wendland => 7.0 / (4.0 * pi * h * h),
+            KernelKind::Cubic => 10.0 / (7.0 * pi * h * h),
+        };
+        let mut k = Self { kind, h, ad, inv_w_dp: 0.0 };
+        if kind == KernelKind::Cubic {
+            k.inv_w_dp = 1.0 / k.w(dp);
+        }
+        k
+    }
+
+    /// Support radius 2h.
+    pub fn support(&self) -> f64 {
+        2.0 * self.h
+    }
+
+    /// W(r).
+    pub fn w(&self, r: f64) -> f64 {
+        let q = r / self.h;
+        match self.kind {
+            KernelKind::Wendland => {
+                if q >= 2.0 {
+                    0.0
+                } else {
+                    let a = 1.0 - 0.5 * q;
+                    self.ad * a * a * a * a * (2.0 * q + 1.0)
+                }
+            }
+            KernelKind::Cubic => {
+                if q >= 2.0 {
+                    0.0
+                } else if q <= 1.0 {
+                    self.ad * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
+                } else {
+                    let a = 2.0 - q;
+                    0.25 * self.ad * a * a * a
+                }
+            }
+        }
+    }
+
+    /// F(r) = (1/r) dW/dr (negative inside the support, 0 outside).
+    pub fn f(&self, r: f64) -> f64 {
+        let h = self.h;
+        let q = r / h;
+        match self.kind {
+            KernelKind::Wendland => {
+                if q >= 2.0 {
+                    0.0
+                } else {
+                    let a = 1.0 - 0.5 * q;
+                    -5.0 * self.ad / (h * h) * a * a * a
+                }
+            }
+            KernelKind::Cubic => {
+                if q >= 2.0 {
+                    0.0
+                } else if q <= 1.0 {
+                    self.ad / (h * h) * (-3.0 + 2.25 * q)
+                } else {
+                    let a = 2.0 - q;
+                    -0.75 * self.ad * a * a / (h * h * q)
+                }
+            }
+        }
+    }
+}
+
+/// Tait equation of state `P = B ((rho/rho0)^gamma - 1)`, `B = c0^2 rho0 / gamma`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tait {
+    /// Reference density rho0 \[kg/m^3\].
+    pub rho0: f64,
+    /// Polytropic index gamma.
+    pub gamma: f64,
+    /// Speed of sound at rho0, c0 \[m/s\].
+    pub c0: f64,
+    /// B = c0^2 rho0 / gamma \[Pa\].
+    pub b: f64,
+}
+
+impl Tait {
+    /// The equation of state for rho0, gamma and c0.
+    pub fn new(rho0: f64, gamma: f64, c0: f64) -> Self {
+        Self { rho0, gamma, c0, b: c0 * c0 * rho0 / gamma }
+    }
+
+    /// Pressure \[Pa\].
+    pub fn pressure(&self, rho: f64) -> f64 {
+        self.b * ((rho / self.rho0).powf(self.gamma) - 1.0)
+    }
+
+    /// Speed of sound at `rho`: c0 (rho/rho0)^((gamma - 1)/2).
+    pub fn sound_speed(&self, rho: f64) -> f64 {
+        self.c0 * (rho / self.rho0).powf(0.5 * (self.gamma - 1.0))
+    }
+
+    /// Hydrostatic density at `depth` below the free surface for gravity |g|
+    /// (the density whose Tait pressure is rho0 |g| depth).
+    pub fn hydrostatic_density(&self, depth: f64, g: f64) -> f64 {
+        self.rho0 * (1.0 + self.rho0 * g * depth / self.b).powf(1.0 / self.gamma)
+    }
+}
+
+/// Density diffusion term of the continuity equation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DensityDiffusion {
+    /// None.
+    None,
+    /// Molteni & Colagrossi 2009, coefficient delta.
+    Molteni(f64),
+    /// Fourtakas et al. 2019 (hydrostatic-corrected), coefficient delta.
+    Fourtakas(f64),
+}
+
+/// Viscosity model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Viscosity {
+    /// Artificial viscosity (paper Eq. 16), coefficient alpha.
+    Artificial(f64),
+    /// Laminar viscosity plus the SPS (LES) turbulence model (paper Eq. 17),
+    /// kinematic viscosity nu \[m^2/s\].
+    LaminarSps(f64),
+}
+
+/// What one neighbour contributes to particle i (per unit mass for the
+/// acceleration).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PairTerms {
+    /// Acceleration of i \[m/s^2\].
+    pub acc: [f64; 2],
+    /// Density rate of i \[kg/m^3/s\].
+    pub drho: f64,
+    /// |h v_ij . r_ij / (r^2 + eta^2)| (for the viscous time step) \[m/s\].
+    pub visc_dt: f64,
+}
+
+/// One particle's state as the pair terms need it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Side {
+    /// Position.
+    pub pos: [f64; 2],
+    /// Velocity.
+    pub vel: [f64; 2],
+    /// Density.
+    pub rho: f64,
+    /// Pressure.
+    pub p: f64,
+    /// Mass.
+    pub mass: f64,
+}
+
+/// Constants of the pair terms.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SphConstants {
+    /// The kernel.
+    pub kernel: Kernel,
+    /// The equation of state.
+    pub eos: Tait,
+    /// Viscosity model.
+    pub viscosity: Viscosity,
+    /// Factor on the artificial viscosity between fluid and boundary (DualSPHysics ViscoBoundFactor).
+    pub visco_bound_factor: f64,
+    /// Density diffusion.
+    pub diffusion: DensityDiffusion,
+    /// |g| for the hydrostatic correction of Fourtakas' diffusion.
+    pub g: f64,
+}
+
+/// Pair terms of particle i from neighbour j (`fluid_j`: j is a fluid
+/// particle; `fluid_i`: i is). The continuity term is for any i; the
+/// acceleration is only used for fluid i. Returns None outside the support.
+pub fn pair(c: &SphConstants, i: &Side, j: &Side, fluid_i: bool, fluid_j: bool) -> Option<PairTerms> {
+    let d = [i.pos[0] - j.pos[0], i.pos[1] - j.pos[1]];
+    let r2 = d[0] * d[0] + d[1] * d[1];
+    let h = c.kernel.h;
+    let sup = 2.0 * h;
+    if r2 >= sup * sup || r2 < 1e-18 * h * h {
+        return None;
+    }
+    let r = r2.sqrt();
+    let f = c.kernel.f(r);
+    let dv = [i.vel[0] - j.vel[0], i.vel[1] - j.vel[1]];
+    let dvdr = dv[0] * d[0] + dv[1] * d[1];
+    let eta2 = 0.01 * h * h;
+    let vj = j.mass / j.rho;
+    let mut t = PairTerms::default();
+    // Continuity: rho_i V_j v_ij . grad W (boundaries take fluid neighbours only).
+    if fluid_i || fluid_j {
+        t.drho = i.rho * vj * dvdr * f;
+    }
+    if fluid_i && fluid_j {
+        let grad_r2 = f * r2; // r_ij . grad_i W
+        let delta_term = match c.diffusion {
+            DensityDiffusion::None => 0.0,
+            DensityDiffusion::Molteni(delta) => 2.0 * delta * h * c.eos.c0 * (i.rho - j.rho) * vj * grad_r2 / (r2 + eta2),
+            DensityDiffusion::Fourtakas(delta) => {
+                let e = &c.eos;
+                let rho_h = e.rho0 * ((1.0 + e.rho0 * c.g * (i.pos[1] - j.pos[1]) / e.b).powf(1.0 / e.gamma) - 1.0);
+                2.0 * delta * h * e.c0 * ((i.rho - j.rho) + rho_h) * vj * grad_r2 / (r2 + eta2)
+            }
+        };
+        t.drho += delta_term;
+    }
+    if !fluid_i {
+        return Some(t);
+    }
+    // Momentum: -m_j (P_i + P_j) / (rho_i rho_j) grad W (+ tensile correction for the cubic kernel).
+    let mut pterm = (i.p + j.p) / (i.rho * j.rho);
+    if c.kernel.kind == KernelKind::Cubic {
+        let tens = |s: &Side| s.p / (s.rho * s.rho) * if s.p > 0.0 { 0.01 } else { -0.2 };
+        let fab = (c.kernel.w(r) * c.kernel.inv_w_dp).powi(4);
+        pterm += (tens(i) + tens(j)) * fab;
+    }
+    let mut a = -j.mass * pterm * f;
+    let mu = h * dvdr / (r2 + eta2);
+    t.visc_dt = mu.abs();
+    match c.viscosity {
+        Viscosity::Artificial(alpha) => {
+            if dvdr < 0.0 {
+                let alpha = if fluid_j { alpha } else { alpha * c.visco_bound_factor };
+                let pi = -alpha * c.eos.c0 * mu / (0.5 * (i.rho + j.rho));
+                a += -j.mass * pi * f;
+            }
+            t.acc = [a * d[0], a * d[1]];
+        }
+        Viscosity::LaminarSps(nu) => {
+            // Laminar part of Eq. 17 (the SPS part needs the strain rates of
+            // both particles and is added by the backend).
+            let lam = j.mass * 4.0 * nu * (f * r2) / ((i.rho + j.rho) * (r2 + eta2));
+            t.acc = [a * d[0] + lam * dv[0], a * d[1] + lam * dv[1]];
+        }
+    }
+    Some(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Integral of W over the plane, by rings.
+    fn integral(k: &Kernel) -> f64 {
+        let n = 20000;
+        let dr = k.support() / n as f64;
+        (0..n)
+            .map(|i| {
+                let r = (i as f64 + 0.5) * dr;
+                2.0 * std::f64::consts::PI * r * k.w(r) * dr
+            })
+            .sum()
+    }
+
+    #[test]
+    fn kernels_are_normalised_and_f_is_the_derivative() {
+        for kind in [KernelKind::Wendland, KernelKind::Cubic] {
+            let k = Kernel::new(kind, 1.5e-3, 1e-3);
+            assert!((integral(&k) - 1.0).abs() < 1e-6, "{kind:?}: {}", integral(&k));
+            for q in [0.1, 0.5, 0.9, 1.1, 1.5, 1.9] {
+                let r = q * k.h;
+                let e = 1e-7 * k.h;
+                let dw = (k.w(r + e) - k.w(r - e)) / (2.0 * e);
+                assert!((k.f(r) * r / dw - 1.0).abs() < 1e-5, "{kind:?} q = {q}");
+            }
+            assert_eq!((k.w(2.0 * k.h), k.f(2.0 * k.h)), (0.0, 0.0));
+        }
+    }
+
+    #[test]
+    fn tait_pressure_and_hydrostatic_density() {
+        let e = Tait::new(1000.0, 7.0, 20.0);
+        assert_eq!(e.pressure(1000.0), 0.0);
+        let rho = e.hydrostatic_density(0.5, 9.81);
+        assert!((e.pressure(rho) / (1000.0 * 9.81 * 0.5) - 1.0).abs() < 1e-12);
+        assert!((e.sound_speed(1000.0) - 20.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn pair_terms_are_antisymmetric_in_momentum() {
+        let c = SphConstants {
+            kernel: Kernel::new(KernelKind::Wendland, 1.5e-3, 1e-3),
+            eos: Tait::new(1000.0, 7.0, 20.0),
+            viscosity: Viscosity::Artificial(0.05),
+            visco_bound_factor: 1.0,
+            diffusion: DensityDiffusion::Fourtakas(0.1),
+            g: 9.81,
+        };
+        let s = |x: f64, z: f64, vx: f64, rho: f64| Side {
+            pos: [x, z],
+            vel: [vx, 0.1],
+            rho,
+            p: c.eos.pressure(rho),
+            mass: 1e-3,
+        };
+        let (a, b) = (s(0.0, 0.0, 0.3, 1001.0), s(1.2e-3, 0.4e-3, -0.2, 1003.0));
+        let (ab, ba) = (pair(&c, &a, &b, true, true).unwrap(), pair(&c, &b, &a, true, true).unwrap());
+        // Equal masses: m a_ab = -m a_ba (pairwise momentum conservation).
+        for d in 0..2 {
+            assert!((ab.acc[d] + ba.acc[d]).abs() < 1e-12 * ab.acc[d].abs().max(1.0), "{ab:?} {ba:?}");
+        }
+        assert!(pair(&c, &a, &s(3.1e-3, 0.0, 0.0, 1000.0), true, true).is_none());
+    }
+}
