@@ -28,7 +28,7 @@ struct Args {
     /// The case (XML with a <vars> entry for the resolution).
     case: PathBuf,
     /// Resolutions Dp [m], comma separated (the value of the variable --dp-var).
-    #[arg(long, value_delimiter = ',', required = true)]
+    #[arg(long, value_delimiter = ',', required_unless_present = "replot")]
     dp: Vec<f64>,
     /// The case variable that sets Dp.
     #[arg(long, default_value = "dp")]
@@ -51,6 +51,9 @@ struct Args {
     /// Delete each run's snapshots (data/, vtk/) once it is measured.
     #[arg(long)]
     clean: bool,
+    /// Run nothing: redraw the plots and orders from OUT/study.csv.
+    #[arg(long)]
+    replot: bool,
 }
 
 /// One run of the study.
@@ -207,7 +210,7 @@ fn plot(path: &Path, title: &str, xlabel: &str, data: &[(String, Vec<(f64, f64)>
         .configure_mesh()
         .x_desc(xlabel)
         .y_desc("|relative error|")
-        .x_labels(10)
+        .x_labels(6)
         .y_labels(12)
         .x_label_formatter(&|x| format!("{x:.1e}"))
         .y_label_formatter(&|y| format!("{y:.1e}"))
@@ -265,13 +268,83 @@ fn run(a: &Args) -> Result<bool, String> {
     }
     // Read the case once (at the first resolution) for its name and references.
     let mut first = overrides.clone();
-    first.push((a.dp_var.clone(), a.dp[0].to_string()));
+    if let Some(d) = a.dp.first() {
+        first.push((a.dp_var.clone(), d.to_string()));
+    }
     let case = read_case(&a.case, &first).map_err(|e| e.to_string())?;
     if !case.vars.iter().any(|(k, _)| *k == a.dp_var) {
         return Err(format!("{}: no <var name=\"{}\"> sets the resolution (use --dp-var)", a.case.display(), a.dp_var));
     }
     let refs = case.references.clone();
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("study_{}", case.name)));
+    let rows = if a.replot {
+        read_rows(&out.join("study.csv"), &refs)?
+    } else {
+        run_all(a, &case.name, &refs, &out)?
+    };
+    // Observed orders per reference, backend and precision.
+    let (backends, precisions): (Vec<String>, Vec<String>) = if a.replot {
+        let mut b: Vec<String> = rows.iter().map(|r| r.backend.clone()).collect();
+        let mut p: Vec<String> = rows.iter().map(|r| r.precision.clone()).collect();
+        b.dedup();
+        p.sort();
+        p.dedup();
+        (b, p)
+    } else {
+        (a.backends.clone(), a.precisions.clone())
+    };
+    finish_study(a, &case.name, &refs, &rows, &out, &backends, &precisions)
+}
+
+/// Rows of an earlier study.csv (for --replot).
+fn read_rows(path: &Path, refs: &[Reference]) -> Result<Vec<Row>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e} (run the study first)", path.display()))?;
+    let mut rows: Vec<Row> = Vec::new();
+    for (n, l) in text.lines().enumerate().skip(1) {
+        let c: Vec<&str> = l.split(',').collect();
+        if c.len() < 19 {
+            return Err(format!("{}:{}: expected 19 columns, found {}", path.display(), n + 1, c.len()));
+        }
+        let f = |k: usize| c[k].parse::<f64>().unwrap_or(f64::NAN);
+        let (dp, backend, precision) = (f(1), c[2].to_string(), c[3].to_string());
+        let k = refs.iter().position(|r| r.name == c[10]);
+        let idx = match rows.iter().position(|r| r.dp == dp && r.backend == backend && r.precision == precision) {
+            Some(i) => i,
+            None => {
+                rows.push(Row {
+                    dp,
+                    backend,
+                    precision,
+                    particles: f(4) as usize,
+                    steps: f(5) as u64,
+                    wall: f(6),
+                    cpu: f(7) * f(6),
+                    particle_steps: f(8),
+                    bond_updates: f(9),
+                    results: refs.iter().map(|_| Err("not in study.csv".to_string())).collect(),
+                    failed: c[18].starts_with("run failed").then(|| c[18].to_string()),
+                });
+                rows.len() - 1
+            }
+        };
+        if let Some(k) = k {
+            if c[14].is_empty() {
+                rows[idx].results[k] = Err(c[18].to_string());
+            } else {
+                rows[idx].results[k] = Ok(Measured {
+                    value: f(12),
+                    target: f(13),
+                    error: f(14),
+                    worst_at: (!c[15].is_empty()).then(|| (f(15), f(16) as usize)),
+                });
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// Runs every resolution, backend and precision.
+fn run_all(a: &Args, case_name: &str, refs: &[Reference], out: &Path) -> Result<Vec<Row>, String> {
     std::fs::create_dir_all(out.join("runs")).map_err(|e| format!("{}: {e}", out.display()))?;
     for stale in ["study.summary", "study.csv", "orders.csv", "error_vs_dp.png", "error_vs_wall.png"] {
         let _ = std::fs::remove_file(out.join(stale));
@@ -343,17 +416,29 @@ fn run(a: &Args) -> Result<bool, String> {
                 }
                 rows.push(row);
                 // Rewritten after every run: a study stopped half-way keeps what it measured.
-                lpmsph::io::write_atomic(&out.join("study.csv"), csv_text(&case.name, &refs, &rows).as_bytes())
+                lpmsph::io::write_atomic(&out.join("study.csv"), csv_text(case_name, refs, &rows).as_bytes())
                     .map_err(|e| format!("{}: {e}", out.join("study.csv").display()))?;
             }
         }
     }
-    // Observed orders per reference, backend and precision.
+    Ok(rows)
+}
+
+/// Orders, plots and the summary of a study.
+fn finish_study(
+    a: &Args,
+    case_name: &str,
+    refs: &[Reference],
+    rows: &[Row],
+    out: &Path,
+    backends: &[String],
+    precisions: &[String],
+) -> Result<bool, String> {
     let mut orders = String::from("reference,backend,precision,resolutions,observed_order\n");
     let mut order_lines = Vec::new();
     for (k, re) in refs.iter().enumerate() {
-        for backend in &a.backends {
-            for precision in &a.precisions {
+        for backend in backends {
+            for precision in precisions {
                 let (d, e): (Vec<f64>, Vec<f64>) = rows
                     .iter()
                     .filter(|r| &r.backend == backend && &r.precision == precision)
@@ -378,11 +463,11 @@ fn run(a: &Args) -> Result<bool, String> {
         plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular())
             .map_err(|_| "cannot load the embedded DejaVu Sans font".to_string())?;
         let bands: Vec<(String, f64)> = refs.iter().filter_map(|r| r.tolerance.map(|t| (r.name.clone(), t))).collect();
-        let by_dp = series(&refs, &rows, |r| r.dp);
-        let by_wall = series(&refs, &rows, |r| r.wall);
+        let by_dp = series(refs, rows, |r| r.dp);
+        let by_wall = series(refs, rows, |r| r.wall);
         if !by_dp.is_empty() {
-            plot(&out.join("error_vs_dp.png"), &format!("{}: error against resolution", case.name), "Dp [m]", &by_dp, &bands)?;
-            plot(&out.join("error_vs_wall.png"), &format!("{}: error against run time", case.name), "wall time [s]", &by_wall, &bands)?;
+            plot(&out.join("error_vs_dp.png"), &format!("{case_name}: error against resolution"), "Dp [m]", &by_dp, &bands)?;
+            plot(&out.join("error_vs_wall.png"), &format!("{case_name}: error against run time"), "wall time [s]", &by_wall, &bands)?;
             made.extend(["error_vs_dp.png", "error_vs_wall.png"]);
         }
     }
@@ -390,7 +475,7 @@ fn run(a: &Args) -> Result<bool, String> {
     let mut text = format!(
         "status {}\ncase {}\nfile {}\nruns {}\nfailed_runs {failed}\n",
         if failed == 0 { "completed" } else { "completed with failed runs" },
-        case.name,
+        case_name,
         a.case.display(),
         rows.len()
     );
@@ -400,8 +485,9 @@ fn run(a: &Args) -> Result<bool, String> {
     }
     lpmsph::io::write_atomic(&out.join("study.summary"), text.as_bytes()).map_err(|e| format!("{}: {e}", out.display()))?;
     lpmsph::say!(
-        "wrote {}/study.csv, orders.csv{}{}",
+        "wrote {}/{}orders.csv{}{}",
         out.display(),
+        if a.replot { "" } else { "study.csv, " },
         if made.is_empty() { "" } else { ", " },
         made.join(", ")
     );
