@@ -390,6 +390,8 @@ fn run_with<B: SolidBackend>(
     let health_every = 200u64;
     // Something did work on the body since the last output (gravity always does).
     let mut driven = case.gravity != [0.0, 0.0];
+    // The loads of the last force stage are non-zero.
+    let mut loaded = bc.tables(case, 0.0).loads.iter().any(|f| f[0] != 0.0 || f[1] != 0.0);
     let mut energy = EnergyWatch::default();
     let mut failures_at_output = 0usize;
     loop {
@@ -441,7 +443,9 @@ fn run_with<B: SolidBackend>(
                     last(&writer)
                 ));
             }
-            driven = case.gravity != [0.0, 0.0];
+            // The second half kick after the output still uses this step's
+            // forces: a load in them does work in the next interval.
+            driven = case.gravity != [0.0, 0.0] || loaded;
             failures_at_output = failures.total;
             writer.output(
                 p,
@@ -485,7 +489,8 @@ fn run_with<B: SolidBackend>(
         solid.bond_sums();
         let want = relax.as_ref().is_some_and(|r| step % r.check_every as u64 == 0);
         let fi = force_input(t, step, want);
-        driven |= fi.loads.iter().any(|f| f[0] != 0.0 || f[1] != 0.0);
+        loaded = fi.loads.iter().any(|f| f[0] != 0.0 || f[1] != 0.0);
+        driven |= loaded;
         let red = solid.bond_force(&fi);
         if plan.has(Stage::Collision) {
             solid.collide(dt);
