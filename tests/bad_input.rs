@@ -335,7 +335,7 @@ fn empty_geometry() {
     let (input, _, line) = gencase_fails("empty_geometry/walls_only", "bad.xml", &text, &[]);
     assert_says(
         &line,
-        &[&at(&input, line_of(&text, "<drawbox>")), "<drawbox>", "no solid particle"],
+        &[&at(&input, line_of(&text, "<drawbox>")), "<drawbox>", "no solid or fluid particle"],
     );
 
     // A group cannot be solid and wall at once.
@@ -427,7 +427,7 @@ fn truncated_particle_file() {
 fn wrong_version_particle_file() {
     let (dir, bytes) = good_casedir("wrong_version_particle_file");
     let part = dir.join("particles.lpm");
-    for version in [0u32, 1, 3, u32::MAX] {
+    for version in [0u32, 2, 4, u32::MAX] {
         let mut b = bytes.clone();
         b[8..12].copy_from_slice(&version.to_le_bytes());
         std::fs::write(&part, &b).unwrap();
@@ -437,7 +437,7 @@ fn wrong_version_particle_file() {
             &[
                 &format!("{}: ", part.display()),
                 &format!("particle file version {version}"),
-                "this build reads version 2",
+                "this build reads version 3",
                 "rerun gencase",
             ],
         );
@@ -487,6 +487,33 @@ fn bad_validation_references() {
     assert_says(&line, &[&at(&input, line_of(&bad, "<reference")), "cannot read reference curve"]);
     let (_, _, line) = gencase_fails("bad_validation/column2", "bad.xml", &bad.replace("freund_curve.csv", &d.join("curve.csv").display().to_string()), &[]);
     assert_says(&line, &["curve.csv:2: ", "no column 't_over_tc'", "the header has: t, k"]);
+}
+
+#[test]
+fn bad_fluid_input() {
+    let tank = include_str!("../xml_cases/hydrostatic_tank/Tank_Def.xml");
+    // An unknown kernel.
+    let text = tank.replace(r#"<parameter key="Kernel" value="2""#, r#"<parameter key="Kernel" value="3""#);
+    let (input, _, line) = gencase_fails("bad_fluid/kernel", "bad.xml", &text, &[]);
+    assert_says(&line, &[&at(&input, line_of(&text, r#"key="Kernel""#)), "<parameter>", "Kernel = '3'", "1 (cubic), 2 (wendland)"]);
+    // An SPH parameter in a solid case.
+    let text = edit("<parameters>", "<parameters>\n            <parameter key=\"Visco\" value=\"0.1\" />");
+    let (input, _, line) = gencase_fails("bad_fluid/no_fluid", "bad.xml", &text, &[]);
+    assert_says(&line, &[&at(&input, line_of(&text, r#"key="Visco""#)), "the geometry draws no fluid"]);
+    // Both coefh and hdp.
+    let text = tank.replace("<cflnumber", "<coefh value=\"1.2\" />\n            <cflnumber");
+    let (input, _, line) = gencase_fails("bad_fluid/coefh_hdp", "bad.xml", &text, &[]);
+    assert_says(&line, &[&at(&input, line_of(&text, "<hdp")), "either <coefh> or <hdp>"]);
+    // A solid and a fluid: the coupling is not in this version; the solver says so.
+    let text = tank
+        .replace("<setdrawmode mode=\"void\" />", "<setmksolid mk=\"5\" /><drawbox><point x=\"0.2\" y=\"0\" z=\"0.1\" /><size x=\"0.05\" y=\"0\" z=\"0.02\" /></drawbox><setmkfluid mk=\"0\" /><setdrawmode mode=\"void\" />")
+        .replace("</geometry>", "</geometry><materials><material name=\"s\" E=\"1e9\" nu=\"0.3\" rho=\"1000\" model=\"plane_strain\" /></materials><solids><solid mk=\"5\" material=\"s\" /></solids>");
+    let d = scratch("bad_input/bad_fluid/coupled");
+    std::fs::write(d.join("case.in.xml"), &text).unwrap();
+    let g = std::process::Command::new(env!("CARGO_BIN_EXE_gencase")).arg(d.join("case.in.xml")).arg(d.join("out")).arg("--quiet").output().unwrap();
+    assert!(g.status.success(), "{}", String::from_utf8_lossy(&g.stderr));
+    let line = solver_fails(&d.join("out"));
+    assert_says(&line, &["both a solid and a fluid", "not in this version"]);
 }
 
 #[test]

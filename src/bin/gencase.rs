@@ -39,13 +39,26 @@ fn run(args: &Args) -> Result<(), String> {
     let all = build_case_particles(&case).map_err(|e| e.to_string())?;
     let particles = &all.solid;
     let bc = BoundarySetup::new(&case, particles).map_err(|e| e.to_string())?;
-    let (dt, dt_crit) = lpmsph::solver::run::time_step(&case);
+    let (dt, mut dt_crit) = lpmsph::solver::run::time_step(&case);
+    let fluid = match &case.fluid {
+        Some(f) if !all.fluid.is_empty() => Some(lpmsph::solver::fluid_run::resolve(&case, f, &all)?),
+        _ => None,
+    };
+    if particles.is_empty() {
+        // Fluid only: the resolved step is the fluid's initial CFL h / c0.
+        if let (Some(r), Some(f)) = (&fluid, &case.fluid) {
+            dt_crit = f.constants.cfl * r.h / r.c0;
+        }
+    }
     let fronts = crack_fronts(&case, particles);
     let removed = summary::removed_bonds(particles);
     summary::check_out_dir(&args.outdir)?;
     std::fs::create_dir_all(&args.outdir).map_err(|e| format!("{}: cannot create: {e}", args.outdir.display()))?;
     // Stale outputs of an earlier run would look like results of this one.
-    for stale in ["Run.summary", "Run.csv", "Part.pvd", "SIF.csv", "Probes.csv", "Walls.vtu"] {
+    for stale in [
+        "Run.summary", "Run.csv", "Part.pvd", "SIF.csv", "Probes.csv", "Walls.vtu", "Fluid.vtu", "initial.vtu", "removed_bonds.vtu",
+        "RunFluid.csv", "PartFluid.pvd", "Gauges.csv",
+    ] {
         let _ = std::fs::remove_file(args.outdir.join(stale));
     }
     // An earlier resolved case would make a half-written directory look
@@ -66,32 +79,61 @@ fn run(args: &Args) -> Result<(), String> {
     let w = |r: Result<(), String>| r;
     w(lpmsph::io::particle_file::write(&args.outdir.join("particles.lpm"), &all)
         .map_err(|e| format!("{}: {e}", args.outdir.display())))?;
-    w(summary::write_initial_vtu(&args.outdir.join("initial.vtu"), particles))?;
+    if !particles.is_empty() {
+        w(summary::write_initial_vtu(&args.outdir.join("initial.vtu"), particles))?;
+        w(summary::write_removed_bonds_vtu(
+            &args.outdir.join("removed_bonds.vtu"),
+            particles,
+            &removed,
+        ))?;
+    }
     if !all.walls.is_empty() {
         w(summary::write_walls_vtu(&args.outdir.join("Walls.vtu"), &all.walls))?;
     }
-    w(summary::write_removed_bonds_vtu(
-        &args.outdir.join("removed_bonds.vtu"),
-        particles,
-        &removed,
-    ))?;
+    if !all.fluid.is_empty() {
+        let pts: Vec<[f64; 3]> = all.fluid.pos.iter().map(|q| [q[0], 0.0, q[1]]).collect();
+        w(lpmsph::io::vtk::write_vtu(
+            &args.outdir.join("Fluid.vtu"),
+            &pts,
+            vec![lpmsph::io::vtk::Field::Int("Mk".into(), all.fluid.mk.iter().map(|&m| m as i32).collect())],
+        ))?;
+    }
     let xml = summary::resolved_case_xml(&tree, &case.name, &dir, particles.len(), particles.intact_bond_count(), dt_crit);
     // The resolved case is written last: a directory without it is incomplete.
     lpmsph::io::write_atomic(&args.outdir.join("case.xml"), xml.as_bytes()).map_err(|e| format!("{}: {e}", args.outdir.display()))?;
     if !args.quiet {
         lpmsph::say!("gencase: case '{}' -> {}", case.name, args.outdir.display());
-        lpmsph::say!(
-            "  dp = {:e} m, {} particles, {} bonds ({} removed by cracks)",
-            case.dp,
-            particles.len(),
-            particles.intact_bond_count(),
-            removed.len()
-        );
+        if !particles.is_empty() || all.fluid.is_empty() {
+            lpmsph::say!(
+                "  dp = {:e} m, {} particles, {} bonds ({} removed by cracks)",
+                case.dp,
+                particles.len(),
+                particles.intact_bond_count(),
+                removed.len()
+            );
+        }
+        if let (Some(r), Some(f)) = (&fluid, &case.fluid) {
+            lpmsph::say!(
+                "  fluid: {} particles (dp = {:e} m), h = {:.4e} m, c0 = {:.3} m/s, hswl = {:.4} m, rhop0 = {}, gamma = {}, B = {:.4e} Pa, CFL {}, initial dt ~ {:.3e} s",
+                all.fluid.len(),
+                case.dp,
+                r.h,
+                r.c0,
+                r.hswl,
+                f.constants.rhop0,
+                f.constants.gamma,
+                r.c0 * r.c0 * f.constants.rhop0 / f.constants.gamma,
+                f.constants.cfl,
+                f.constants.cfl * r.h / r.c0
+            );
+        }
         if !all.walls.is_empty() {
             lpmsph::say!(
                 "  {} wall particles (fixed; {})",
                 all.walls.len(),
-                if case.collision.is_some() {
+                if !all.fluid.is_empty() {
+                    "the fluid's dynamic boundary"
+                } else if case.collision.is_some() {
                     "the solid meets them through the pin-ball contact of <collisions>"
                 } else {
                     "no <collisions>: the solid passes through them"
@@ -127,12 +169,14 @@ fn run(args: &Args) -> Result<(), String> {
                 f.particles.len()
             );
         }
-        lpmsph::say!(
-            "  dt = {dt:.4e} s ({:.3} x stable), {} steps to TimeMax = {:e} s",
-            dt / dt_crit,
-            (case.exec.time_max / dt).ceil(),
-            case.exec.time_max
-        );
+        if !particles.is_empty() {
+            lpmsph::say!(
+                "  dt = {dt:.4e} s ({:.3} x stable), {} steps to TimeMax = {:e} s",
+                dt / dt_crit,
+                (case.exec.time_max / dt).ceil(),
+                case.exec.time_max
+            );
+        }
     }
     Ok(())
 }

@@ -50,11 +50,15 @@ fn main() -> ExitCode {
         Ok(s) => {
             if !args.quiet {
                 lpmsph::say!(
-                    "lpmsph-solver: {} steps, t = {:.6e} s, {:.2} s wall, {:.3e} particle-bond updates/s{}",
+                    "lpmsph-solver: {} steps, t = {:.6e} s, {:.2} s wall, {}{}",
                     s.steps,
                     s.time,
                     s.wall,
-                    s.bond_updates_per_s(),
+                    if s.particle_bonds > 0 {
+                        format!("{:.3e} particle-bond updates/s", s.bond_updates_per_s())
+                    } else {
+                        format!("{:.3e} particle-steps/s", s.particles as f64 * s.steps as f64 / s.wall.max(1e-12))
+                    },
                     match s.converged {
                         Some((st, r)) => format!(", relaxation converged at step {st} (residual {r:.2e})"),
                         None => String::new(),

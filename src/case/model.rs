@@ -17,6 +17,11 @@ pub enum Command {
         /// The group number.
         mk: u32,
     },
+    /// `<setmkfluid mk="N"/>`: following shapes create fluid particles of group N.
+    SetMkFluid {
+        /// The group number.
+        mk: u32,
+    },
     /// `<setdrawmode mode="full|void"/>`: fill shapes, or remove particles inside them.
     SetDrawMode {
         /// True for `void` (carve).
@@ -432,6 +437,19 @@ pub struct Case {
     pub initial_velocities: Vec<InitialVelocity>,
     /// Reference values and curves of `<validation>`.
     pub references: Vec<super::references::Reference>,
+    /// The fluid's constants and SPH options (None without `<setmkfluid>`).
+    pub fluid: Option<FluidSetup>,
+}
+
+/// The fluid of a case: `<constantsdef>` constants and SPH parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FluidSetup {
+    /// rhop0, hswl, gamma, speed of sound, h, CFL.
+    pub constants: super::fluid::FluidConstants,
+    /// Kernel, viscosity, density diffusion, time-step floor, exclusion limits.
+    pub options: super::fluid::SphOptions,
+    /// Fluid gauges of `<special><gauges>`.
+    pub gauges: Option<super::fluid::Gauges>,
 }
 
 impl Case {

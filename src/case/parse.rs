@@ -235,11 +235,21 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     )?;
 
     let mut gravity = [0.0, 0.0];
+    let mut fluid_constants = super::fluid::FluidConstants::default();
+    let mut constants_el = None;
     if let Some(c) = cx.one_child(casedef, "constantsdef")? {
-        cx.check(c, &[], &["gravity"])?;
+        const CONSTANTS: [&str; 10] = [
+            "gravity", "rhop0", "hswl", "gamma", "speedsystem", "coefsound", "speedsound", "coefh", "hdp", "cflnumber",
+        ];
+        cx.check(c, &[], &CONSTANTS)?;
+        for name in CONSTANTS {
+            cx.one_child(c, name)?;
+        }
         if let Some(g) = cx.one_child(c, "gravity")? {
             gravity = cx.point(g, &[])?;
         }
+        fluid_constants = super::fluid::parse_fluid_constants(&cx, c)?;
+        constants_el = c.children.iter().find(|e| e.name != "gravity");
     }
 
     // Geometry.
@@ -276,7 +286,11 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     let cmds = cx.req_child(geo, "commands")?;
     cx.check(cmds, &[], &["mainlist"])?;
     let main = cx.req_child(cmds, "mainlist")?;
-    cx.check(main, &[], &["setmksolid", "setmkbound", "setdrawmode", "drawbox", "drawpolygon", "drawcircle"])?;
+    cx.check(
+        main,
+        &[],
+        &["setmksolid", "setmkbound", "setmkfluid", "setdrawmode", "drawbox", "drawpolygon", "drawcircle"],
+    )?;
     let mut commands = Vec::new();
     for c in &main.children {
         commands.push(match c.name.as_str() {
@@ -295,6 +309,14 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                     return Err(cx.err(c, format!("mk = {mk}: group numbers must be below 2^30")));
                 }
                 Command::SetMkBound { mk }
+            }
+            "setmkfluid" => {
+                cx.check(c, &["mk"], &[])?;
+                let mk = cx.u32_attr(c, "mk")?.ok_or_else(|| cx.err(c, "missing attribute 'mk'".into()))?;
+                if mk >= 1 << 30 {
+                    return Err(cx.err(c, format!("mk = {mk}: group numbers must be below 2^30")));
+                }
+                Command::SetMkFluid { mk }
             }
             "setdrawmode" => {
                 cx.check(c, &["mode"], &[])?;
@@ -351,7 +373,20 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     }
 
     // Materials and solids.
-    let mats_el = cx.req_child(casedef, "materials")?;
+    // A fluid-only case needs no materials and no solids.
+    let no_solid = !commands.iter().any(|c| matches!(c, Command::SetMkSolid { .. }));
+    let empty = |name: &str| Element {
+        name: name.into(),
+        attrs: Vec::new(),
+        children: Vec::new(),
+        line: casedef.line,
+    };
+    let (empty_mats, empty_solids) = (empty("materials"), empty("solids"));
+    let mats_el = match cx.one_child(casedef, "materials")? {
+        Some(e) => e,
+        None if no_solid => &empty_mats,
+        None => return Err(cx.err(casedef, "missing child element <materials>".into())),
+    };
     cx.check(mats_el, &[], &["material"])?;
     let mut materials: Vec<Material> = Vec::new();
     for m in &mats_el.children {
@@ -400,10 +435,14 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             failure,
         });
     }
-    if materials.is_empty() {
+    if materials.is_empty() && !no_solid {
         return Err(cx.err(mats_el, "no <material> defined".into()));
     }
-    let solids_el = cx.req_child(casedef, "solids")?;
+    let solids_el = match cx.one_child(casedef, "solids")? {
+        Some(e) => e,
+        None if no_solid => &empty_solids,
+        None => return Err(cx.err(casedef, "missing child element <solids>".into())),
+    };
     cx.check(solids_el, &[], &["solid"])?;
     let mut solids = Vec::new();
     for s in &solids_el.children {
@@ -444,12 +483,13 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     }
     // A group is either solid or wall: boundary conditions, probes and
     // outputs name groups by mk alone.
-    for e in main.children.iter().filter(|e| e.name == "setmkbound") {
+    for e in main.children.iter().filter(|e| e.name == "setmkbound" || e.name == "setmkfluid") {
         let mk = cx.u32_attr(e, "mk")?.unwrap_or(0);
+        let what = if e.name == "setmkbound" { "wall" } else { "fluid" };
         if solids.iter().any(|s| s.mk == mk) {
             return Err(cx.err(
                 e,
-                format!("mk {mk} is a solid group (it has a <solid> entry): wall groups need mk numbers of their own"),
+                format!("mk {mk} is a solid group (it has a <solid> entry): {what} groups need mk numbers of their own"),
             ));
         }
     }
@@ -562,8 +602,15 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     cx.check(exe, &[], &["special", "parameters"])?;
     let mut relaxation = None;
     let mut probes = None;
+    let mut gauges = None;
     if let Some(sp) = cx.one_child(exe, "special")? {
-        cx.check(sp, &[], &["relaxation", "probes"])?;
+        cx.check(sp, &[], &["relaxation", "probes", "gauges"])?;
+        if let Some(g) = cx.one_child(sp, "gauges")? {
+            if !commands.iter().any(|c| matches!(c, Command::SetMkFluid { .. })) {
+                return Err(cx.err(g, "<gauges> measure the fluid, but the geometry draws no fluid (<setmkfluid>)".into()));
+            }
+            gauges = Some(super::fluid::parse_gauges(&cx, g)?);
+        }
         if let Some(r) = cx.one_child(sp, "relaxation")? {
             cx.check(r, &["coefficient", "tolerance", "check_every", "stop"], &[])?;
             let coefficient = match cx.attr(r, "coefficient") {
@@ -619,14 +666,17 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     let params = cx.req_child(exe, "parameters")?;
     cx.check(params, &[], &["parameter"])?;
     let mut map: BTreeMap<&str, (&Element, &str)> = BTreeMap::new();
-    const KEYS: [&str; 4] = ["TimeMax", "TimeOut", "DtSafety", "Dt"];
+    let keys: Vec<&str> = ["TimeMax", "TimeOut", "DtSafety", "Dt"].into_iter().chain(super::fluid::SPH_KEYS).collect();
     for p in &params.children {
-        cx.check(p, &["key", "value"], &[])?;
+        cx.check(p, &["key", "value", "auto"], &[])?;
         let key = cx.req_str(p, "key")?;
-        if !KEYS.contains(&key) {
-            return Err(cx.err(p, format!("unknown parameter key '{key}' (expected one of: {})", KEYS.join(", "))));
+        if !keys.contains(&key) {
+            return Err(cx.err(p, format!("unknown parameter key '{key}' (expected one of: {})", keys.join(", "))));
         }
-        let val = cx.req_str(p, "value")?;
+        if cx.bool_attr(p, "auto", false)? && key != "DtMin" && key != "Dt" {
+            return Err(cx.err(p, format!("parameter '{key}' has no automatic value (auto=\"true\" applies to Dt and DtMin)")));
+        }
+        let val = if cx.bool_attr(p, "auto", false)? { "auto" } else { cx.req_str(p, "value")? };
         if map.insert(key, (p, val)).is_some() {
             return Err(cx.err(p, format!("parameter '{key}' given twice")));
         }
@@ -661,6 +711,25 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         time_out,
         dt_safety,
         dt_fixed: get("Dt")?,
+    };
+    // The fluid: present when the geometry draws fluid particles.
+    let has_fluid = commands.iter().any(|c| matches!(c, Command::SetMkFluid { .. }));
+    let sph_given: Vec<&Element> = super::fluid::SPH_KEYS.iter().filter_map(|k| map.get(k).map(|(e, _)| *e)).collect();
+    let fluid = if has_fluid {
+        let lookup = |k: &str| -> Option<(&Element, String)> { map.get(k).filter(|(_, v)| *v != "auto").map(|(e, v)| (*e, v.to_string())) };
+        Some(FluidSetup {
+            constants: fluid_constants,
+            options: super::fluid::parse_sph_options(&cx, &lookup)?,
+            gauges: gauges.clone(),
+        })
+    } else {
+        if let Some(e) = sph_given.first().copied().or(constants_el) {
+            return Err(cx.err(
+                e,
+                "a fluid constant or SPH parameter is given but the geometry draws no fluid (<setmkfluid>)".into(),
+            ));
+        }
+        None
     };
 
     let resolved = match cx.one_child(&root, "resolved")? {
@@ -707,6 +776,7 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     let vars = var_order.iter().map(|k| (k.clone(), vars[k].clone())).collect();
     let references = super::references::parse_validation(&cx, cx.one_child(&root, "validation")?, &cracks, &boundaries)?;
     let case = Case {
+        fluid,
         references,
         collision,
         initial_velocities,

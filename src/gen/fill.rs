@@ -5,8 +5,20 @@ use super::crack::{self, apply_cracks};
 use crate::case::{Case, CaseError, Command, Shape};
 use crate::model::lattice::{NO_NEIGHBOUR, SLOTS, SLOT_OFFSETS};
 use crate::model::particles::SolidParticles;
+use crate::model::fluid::FluidParticles;
 use crate::model::walls::{CaseParticles, WallParticles};
 use std::collections::HashMap;
+
+/// What a site holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SiteKind {
+    /// An LPM solid particle (`<setmksolid>`).
+    Solid,
+    /// A fixed wall particle (`<setmkbound>`).
+    Wall,
+    /// A fluid particle (`<setmkfluid>`).
+    Fluid,
+}
 
 /// An occupied lattice site after the geometry commands.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -15,12 +27,13 @@ pub struct Site {
     pub cell: [i32; 2],
     /// Group number.
     pub mk: u32,
-    /// A wall particle (`<setmkbound>`) rather than a solid one.
-    pub wall: bool,
+    /// Solid, wall or fluid.
+    pub kind: SiteKind,
 }
 
-/// Bit of a grid value that marks a wall site (mk < 2^30 leaves it free).
+/// Bits of a grid value that mark wall and fluid sites (mk < 2^30 leaves them free).
 const WALL_BIT: u32 = 1 << 31;
+const FLUID_BIT: u32 = 1 << 30;
 
 /// Occupied lattice sites after the geometry commands, in row order (z, then x).
 pub fn fill_lattice(case: &Case) -> Result<Vec<Site>, CaseError> {
@@ -48,6 +61,7 @@ pub fn fill_lattice(case: &Case) -> Result<Vec<Site>, CaseError> {
         match c {
             Command::SetMkSolid { mk: m } => mk = Some(*m + 1),
             Command::SetMkBound { mk: m } => mk = Some((*m + 1) | WALL_BIT),
+            Command::SetMkFluid { mk: m } => mk = Some((*m + 1) | FLUID_BIT),
             Command::SetDrawMode { void: v } => void = *v,
             Command::Draw { shape, line } => {
                 let Some(m) = mk.or(if void { Some(0) } else { None }) else {
@@ -55,7 +69,7 @@ pub fn fill_lattice(case: &Case) -> Result<Vec<Site>, CaseError> {
                         &case.file,
                         *line,
                         "mainlist",
-                        "a shape is drawn before any <setmksolid> or <setmkbound>: which group should it fill?".into(),
+                        "a shape is drawn before any <setmksolid>, <setmkbound> or <setmkfluid>: which group should it fill?".into(),
                     ));
                 };
                 let (bmin, bmax) = shape.bounds();
@@ -82,15 +96,21 @@ pub fn fill_lattice(case: &Case) -> Result<Vec<Site>, CaseError> {
             if g != 0 {
                 sites.push(Site {
                     cell: [(i as i64 + lo[0]) as i32, (k as i64 + lo[1]) as i32],
-                    mk: (g & !WALL_BIT) - 1,
-                    wall: g & WALL_BIT != 0,
+                    mk: (g & !(WALL_BIT | FLUID_BIT)) - 1,
+                    kind: if g & WALL_BIT != 0 {
+                        SiteKind::Wall
+                    } else if g & FLUID_BIT != 0 {
+                        SiteKind::Fluid
+                    } else {
+                        SiteKind::Solid
+                    },
                 });
             }
         }
     }
-    if !sites.iter().any(|s| !s.wall) {
+    if !sites.iter().any(|s| s.kind != SiteKind::Wall) {
         let msg = format!(
-            "empty geometry: the commands place no solid particle inside pointmin ({}, {}) .. pointmax ({}, {}) at dp = {dp} (check the shapes, the domain and setdrawmode)",
+            "empty geometry: the commands place no solid or fluid particle inside pointmin ({}, {}) .. pointmax ({}, {}) at dp = {dp} (check the shapes, the domain and setdrawmode)",
             case.pointmin[0], case.pointmin[1], case.pointmax[0], case.pointmax[1]
         );
         // Point at the first shape drawn: the geometry starts there.
@@ -117,15 +137,29 @@ pub fn fill_lattice(case: &Case) -> Result<Vec<Site>, CaseError> {
 pub fn build_case_particles(case: &Case) -> Result<CaseParticles, CaseError> {
     let sites = fill_lattice(case)?;
     let mut walls = WallParticles::default();
-    for s in sites.iter().filter(|s| s.wall) {
-        walls.pos.push([(s.cell[0] as f64 + 0.5) * case.dp, (s.cell[1] as f64 + 0.5) * case.dp]);
-        walls.cell.push(s.cell);
-        walls.mk.push(s.mk);
+    let mut fluid = FluidParticles::default();
+    let centre = |s: &Site| [(s.cell[0] as f64 + 0.5) * case.dp, (s.cell[1] as f64 + 0.5) * case.dp];
+    for s in &sites {
+        match s.kind {
+            SiteKind::Wall => {
+                walls.pos.push(centre(s));
+                walls.cell.push(s.cell);
+                walls.mk.push(s.mk);
+            }
+            SiteKind::Fluid => {
+                fluid.pos.push(centre(s));
+                fluid.cell.push(s.cell);
+                fluid.mk.push(s.mk);
+            }
+            SiteKind::Solid => {}
+        }
     }
-    Ok(CaseParticles {
-        solid: solid_from_sites(case, &sites)?,
-        walls,
-    })
+    let solid = if sites.iter().any(|s| s.kind == SiteKind::Solid) {
+        solid_from_sites(case, &sites)?
+    } else {
+        SolidParticles { dp: case.dp, ..Default::default() }
+    };
+    Ok(CaseParticles { solid, walls, fluid })
 }
 
 /// Builds the solid particle set of a case: fill, RP cracks, bonds, RB cracks.
@@ -137,7 +171,7 @@ pub fn build_particles(case: &Case) -> Result<SolidParticles, CaseError> {
 fn solid_from_sites(case: &Case, sites: &[Site]) -> Result<SolidParticles, CaseError> {
     let dp = case.dp;
     let mut p = SolidParticles { dp, ..Default::default() };
-    for Site { cell, mk, .. } in sites.iter().filter(|s| !s.wall) {
+    for Site { cell, mk, .. } in sites.iter().filter(|s| s.kind == SiteKind::Solid) {
         let mat = case.solids.iter().find(|s| s.mk == *mk).map(|s| s.material).ok_or_else(|| {
             CaseError::file(
                 &case.file,

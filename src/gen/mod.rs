@@ -9,5 +9,5 @@ pub mod selection;
 pub mod summary;
 
 pub use crack::{apply_cracks, snapped_crack, SnappedCrack};
-pub use fill::{build_case_particles, build_particles, fill_lattice, Site};
+pub use fill::{build_case_particles, build_particles, fill_lattice, Site, SiteKind};
 pub use selection::select;

@@ -1,18 +1,19 @@
 //! The particle file `particles.lpm` written by `gencase`: the solid lattice,
-//! groups, materials and bonds, then the wall particles (see
+//! groups, materials and bonds, then the wall and the fluid particles (see
 //! `docs/file-formats.md`).
 
 use super::binary::{Decoder, Encoder};
 use crate::case::CaseError;
 use crate::model::lattice::SLOTS;
 use crate::model::particles::SolidParticles;
+use crate::model::fluid::FluidParticles;
 use crate::model::walls::{CaseParticles, WallParticles};
 use std::path::Path;
 
 /// Magic bytes at the start of a particle file.
 pub const MAGIC: &[u8; 8] = b"LPMSPHPF";
 /// Format version this build writes and reads.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 /// Encodes the particles of a case.
 pub fn encode(all: &CaseParticles) -> Vec<u8> {
@@ -37,6 +38,12 @@ pub fn encode(all: &CaseParticles) -> Vec<u8> {
     e.pod(&w.pos);
     e.pod(&w.cell);
     e.pod(&w.mk);
+    let f = &all.fluid;
+    e.bytes(b"FLUI");
+    e.u64(f.len() as u64);
+    e.pod(&f.pos);
+    e.pod(&f.cell);
+    e.pod(&f.mk);
     e.bytes(b"END.");
     e.buf
 }
@@ -85,6 +92,15 @@ pub fn decode(data: &[u8], file: &str) -> Result<CaseParticles, CaseError> {
         cell: d.pod(nw, "wall cells")?,
         mk: d.pod(nw, "wall mk")?,
     };
+    if d.take(4, "fluid section marker")? != b"FLUI" {
+        return Err(d.error("missing fluid section marker: the file is corrupt".into()));
+    }
+    let nf = d.u64("fluid particle count")? as usize;
+    let fluid = FluidParticles {
+        pos: d.pod(nf, "fluid positions")?,
+        cell: d.pod(nf, "fluid cells")?,
+        mk: d.pod(nf, "fluid mk")?,
+    };
     if d.take(4, "end marker")? != b"END." {
         return Err(d.error("missing end marker: the file is corrupt".into()));
     }
@@ -94,7 +110,7 @@ pub fn decode(data: &[u8], file: &str) -> Result<CaseParticles, CaseError> {
             return Err(d.error(format!("particle {i} refers to a neighbour outside 0..{n}: the file is corrupt")));
         }
     }
-    Ok(CaseParticles { solid: p, walls })
+    Ok(CaseParticles { solid: p, walls, fluid })
 }
 
 /// Writes a particle file atomically.

@@ -102,13 +102,16 @@ impl WallCells {
     }
 }
 
-/// Everything gencase builds from a case: the solid lattice and the walls.
+/// Everything gencase builds from a case: the solid lattice, the walls and
+/// the fluid.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct CaseParticles {
-    /// The LPM solid.
+    /// The LPM solid (empty in a fluid-only case).
     pub solid: super::particles::SolidParticles,
     /// The fixed wall particles (empty without `<setmkbound>`).
     pub walls: WallParticles,
+    /// The fluid particles (empty without `<setmkfluid>`).
+    pub fluid: super::fluid::FluidParticles,
 }
 
 #[cfg(test)]

@@ -1,7 +1,9 @@
 //! The time loop: stages on a backend, boundary tables, dynamic relaxation,
-//! outputs (snapshots, VTK, CSV), probes and health checks.
+//! outputs (snapshots, VTK, CSV), probes and health checks; the fluid-only
+//! loop in [`fluid_run`].
 
 pub mod boundary;
+pub mod fluid_run;
 pub mod outputs;
 pub mod run;
 

@@ -166,6 +166,22 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
         .num_threads(threads)
         .build()
         .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
+    if !all.fluid.is_empty() {
+        let f = case.fluid.as_ref().ok_or_else(|| format!("{}: fluid particles but no fluid in the case", part_path.display()))?;
+        if !particles.is_empty() {
+            return Err(format!(
+                "{}: the case has both a solid and a fluid: their coupling (paper 2.3) is not in this version yet, which runs solid-only and fluid-only cases",
+                case_path.display()
+            ));
+        }
+        if opts.backend == BackendChoice::Gpu {
+            return Err("--backend gpu: the fluid runs on the CPU (float64) in this version; use --backend cpu or auto".into());
+        }
+        if !walls.is_empty() && std::fs::canonicalize(&opts.out_dir).ok() != std::fs::canonicalize(&opts.case_dir).ok() {
+            crate::gen::summary::write_walls_vtu(&opts.out_dir.join("Walls.vtu"), walls)?;
+        }
+        return pool.install(|| super::fluid_run::run_fluid(&case, f, &all, opts, threads));
+    }
     let bc = BoundarySetup::new(&case, particles).map_err(|e| e.to_string())?;
     if !walls.is_empty() && std::fs::canonicalize(&opts.out_dir).ok() != std::fs::canonicalize(&opts.case_dir).ok() {
         crate::gen::summary::write_walls_vtu(&opts.out_dir.join("Walls.vtu"), walls)?;

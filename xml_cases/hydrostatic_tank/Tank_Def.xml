@@ -1,0 +1,69 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Hydrostatic tank (WCSPH): still water 0.3 m deep in a tank 0.5 m wide with
+     three layers of dynamic boundary particles, released at the hydrostatic
+     density. Once settled the pressure near the bottom is rho g (h - z), and
+     the free surface does not move (reference.csv). -->
+<case name="Tank">
+    <casedef>
+        <vars>
+            <var name="dp" value="0.01" units_comment="m" />
+        </vars>
+        <constantsdef>
+            <gravity x="0" y="0" z="-9.81" units_comment="m/s^2" />
+            <rhop0 value="1000" units_comment="kg/m^3" />
+            <hswl value="0" auto="true" units_comment="m" />
+            <gamma value="7" />
+            <speedsystem value="0" auto="true" />
+            <coefsound value="20" />
+            <speedsound value="0" auto="true" />
+            <hdp value="1.5" comment="h = 1.5 dp, as in the paper" />
+            <cflnumber value="0.2" />
+        </constantsdef>
+        <geometry>
+            <definition dp="${dp}">
+                <pointmin x="-0.05" y="0" z="-0.05" />
+                <pointmax x="0.55" y="0" z="0.5" />
+            </definition>
+            <commands>
+                <mainlist>
+                    <setmkbound mk="0" />
+                    <drawbox comment="walls: a solid block, hollowed below">
+                        <point x="-0.03" y="0" z="-0.03" />
+                        <size x="0.56" y="0" z="0.46" />
+                    </drawbox>
+                    <setmkfluid mk="0" />
+                    <drawbox>
+                        <point x="0" y="0" z="0" />
+                        <size x="0.5" y="0" z="0.3" />
+                    </drawbox>
+                    <setdrawmode mode="void" />
+                    <drawbox comment="air above the water">
+                        <point x="0" y="0" z="0.3" />
+                        <size x="0.5" y="0" z="0.2" />
+                    </drawbox>
+                </mainlist>
+            </commands>
+        </geometry>
+    </casedef>
+    <execution>
+        <special>
+            <gauges interval="0.01">
+                <pressure name="p_bottom" x="0.25" y="0" z="0.03" />
+                <swl name="surface" x="0.25" z0="0.2" z1="0.4" />
+            </gauges>
+        </special>
+        <parameters>
+            <parameter key="StepAlgorithm" value="2" comment="symplectic" />
+            <parameter key="Kernel" value="2" comment="1: cubic, 2: wendland" />
+            <parameter key="ViscoTreatment" value="1" comment="1: artificial, 2: laminar+sps" />
+            <parameter key="Visco" value="0.05" />
+            <parameter key="ViscoBoundFactor" value="1" />
+            <parameter key="DensityDT" value="2" comment="0: none, 1: Molteni, 2: Fourtakas" />
+            <parameter key="DensityDTvalue" value="0.1" />
+            <parameter key="RhopOutMin" value="700" />
+            <parameter key="RhopOutMax" value="1300" />
+            <parameter key="TimeMax" value="1" units_comment="s" />
+            <parameter key="TimeOut" value="0.1" units_comment="s" />
+        </parameters>
+    </execution>
+</case>
