@@ -255,6 +255,17 @@ struct WallContact {
 }
 
 impl<R: Real> CpuSolid<R> {
+    /// Adds forces (one per particle, \[N\]) to the accelerations.
+    fn add_forces(&mut self, forces: &[[f64; 2]]) {
+        for (i, fc) in forces.iter().enumerate() {
+            if fc[0] != 0.0 || fc[1] != 0.0 {
+                let im = self.inv_mass[i];
+                self.acc[i][0] += R::from_f64(fc[0]) * im;
+                self.acc[i][1] += R::from_f64(fc[1]) * im;
+            }
+        }
+    }
+
     /// Pin-ball contact of every solid particle with the wall particles closer
     /// than Dp (paper Eq. 26-29 with a rigid, immovable wall: F1 = m_I pdot / dt,
     /// F2 = G_I sqrt(R / 2) p^1.5, m_I = rho_I R^3, R = Dp / 2), added to the
@@ -304,13 +315,7 @@ impl<R: Real> CpuSolid<R> {
                 f
             })
             .collect();
-        for (i, fc) in forces.iter().enumerate() {
-            if fc[0] != 0.0 || fc[1] != 0.0 {
-                let im = self.inv_mass[i];
-                self.acc[i][0] += R::from_f64(fc[0]) * im;
-                self.acc[i][1] += R::from_f64(fc[1]) * im;
-            }
-        }
+        self.add_forces(&forces);
     }
 
     /// Pin-ball collision force on every particle from the non-bonded
@@ -394,13 +399,7 @@ impl<R: Real> CpuSolid<R> {
                 f
             })
             .collect();
-        for (i, fc) in forces.iter().enumerate() {
-            if fc[0] != 0.0 || fc[1] != 0.0 {
-                let im = self.inv_mass[i];
-                self.acc[i][0] += R::from_f64(fc[0]) * im;
-                self.acc[i][1] += R::from_f64(fc[1]) * im;
-            }
-        }
+        self.add_forces(&forces);
     }
 }
 

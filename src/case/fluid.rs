@@ -285,6 +285,14 @@ pub enum Gauge {
         /// The point (x, z).
         point: [f64; 2],
     },
+    /// Surge front: the largest x reached by the fluid (particle centre plus
+    /// dp/2) among the particles with z in [z0, z1] \[m\].
+    Front {
+        /// Column name.
+        name: String,
+        /// Lowest and highest z considered.
+        z: (f64, f64),
+    },
     /// Free-surface elevation on the vertical x between z0 and z1 \[m\]: the
     /// highest z where the SPH-interpolated fluid fraction is at least 0.5.
     Swl {
@@ -301,7 +309,7 @@ impl Gauge {
     /// Column name.
     pub fn name(&self) -> &str {
         match self {
-            Gauge::Pressure { name, .. } | Gauge::Velocity { name, .. } | Gauge::Swl { name, .. } => name,
+            Gauge::Pressure { name, .. } | Gauge::Velocity { name, .. } | Gauge::Front { name, .. } | Gauge::Swl { name, .. } => name,
         }
     }
 }
@@ -317,7 +325,7 @@ pub struct Gauges {
 
 /// Reads `<gauges>`.
 pub(super) fn parse_gauges(cx: &Ctx, g: &Element) -> R<Gauges> {
-    cx.check(g, &["interval"], &["pressure", "velocity", "swl"])?;
+    cx.check(g, &["interval"], &["pressure", "velocity", "swl", "front"])?;
     let interval = match cx.opt_f64(g, "interval")? {
         Some(t) if t < 0.0 => return Err(cx.err(g, format!("interval = {t} must not be negative"))),
         t => t.unwrap_or(0.0),
@@ -340,18 +348,23 @@ pub(super) fn parse_gauges(cx: &Ctx, g: &Element) -> R<Gauges> {
                     Gauge::Velocity { name, point }
                 }
             }
-            _ => {
-                cx.check(e, &["name", "x", "z0", "z1"], &[])?;
+            kind => {
+                let attrs: &[&str] = if kind == "swl" { &["name", "x", "z0", "z1"] } else { &["name", "z0", "z1"] };
+                cx.check(e, attrs, &[])?;
                 let (z0, z1) = (cx.req_f64(e, "z0")?, cx.req_f64(e, "z1")?);
                 if z1 <= z0 {
                     return Err(cx.err(e, format!("z1 = {z1} must exceed z0 = {z0}")));
                 }
-                Gauge::Swl { name, x: cx.req_f64(e, "x")?, z: (z0, z1) }
+                if kind == "swl" {
+                    Gauge::Swl { name, x: cx.req_f64(e, "x")?, z: (z0, z1) }
+                } else {
+                    Gauge::Front { name, z: (z0, z1) }
+                }
             }
         });
     }
     if list.is_empty() {
-        return Err(cx.err(g, "<gauges> holds no <pressure>, <velocity> or <swl>".into()));
+        return Err(cx.err(g, "<gauges> holds no <pressure>, <velocity>, <swl> or <front>".into()));
     }
     Ok(Gauges { interval, list })
 }

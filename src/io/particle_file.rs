@@ -6,8 +6,7 @@ use super::binary::{Decoder, Encoder};
 use crate::case::CaseError;
 use crate::model::lattice::SLOTS;
 use crate::model::particles::SolidParticles;
-use crate::model::fluid::FluidParticles;
-use crate::model::walls::{CaseParticles, WallParticles};
+use crate::model::walls::{CaseParticles, SiteParticles};
 use std::path::Path;
 
 /// Magic bytes at the start of a particle file.
@@ -33,17 +32,13 @@ pub fn encode(all: &CaseParticles) -> Vec<u8> {
     e.pod(&p.nbr);
     e.pod(&p.intact);
     e.pod(&p.initial);
-    e.bytes(b"WALL");
-    e.u64(w.len() as u64);
-    e.pod(&w.pos);
-    e.pod(&w.cell);
-    e.pod(&w.mk);
-    let f = &all.fluid;
-    e.bytes(b"FLUI");
-    e.u64(f.len() as u64);
-    e.pod(&f.pos);
-    e.pod(&f.cell);
-    e.pod(&f.mk);
+    for (marker, sites) in [(b"WALL", w), (b"FLUI", &all.fluid)] {
+        e.bytes(marker);
+        e.u64(sites.len() as u64);
+        e.pod(&sites.pos);
+        e.pod(&sites.cell);
+        e.pod(&sites.mk);
+    }
     e.bytes(b"END.");
     e.buf
 }
@@ -83,24 +78,8 @@ pub fn decode(data: &[u8], file: &str) -> Result<CaseParticles, CaseError> {
         intact: d.pod(n, "intact masks")?,
         initial: d.pod(n, "initial masks")?,
     };
-    if d.take(4, "wall section marker")? != b"WALL" {
-        return Err(d.error("missing wall section marker: the file is corrupt".into()));
-    }
-    let nw = d.u64("wall particle count")? as usize;
-    let walls = WallParticles {
-        pos: d.pod(nw, "wall positions")?,
-        cell: d.pod(nw, "wall cells")?,
-        mk: d.pod(nw, "wall mk")?,
-    };
-    if d.take(4, "fluid section marker")? != b"FLUI" {
-        return Err(d.error("missing fluid section marker: the file is corrupt".into()));
-    }
-    let nf = d.u64("fluid particle count")? as usize;
-    let fluid = FluidParticles {
-        pos: d.pod(nf, "fluid positions")?,
-        cell: d.pod(nf, "fluid cells")?,
-        mk: d.pod(nf, "fluid mk")?,
-    };
+    let walls = sites(&mut d, b"WALL", "wall")?;
+    let fluid = sites(&mut d, b"FLUI", "fluid")?;
     if d.take(4, "end marker")? != b"END." {
         return Err(d.error("missing end marker: the file is corrupt".into()));
     }
@@ -111,6 +90,19 @@ pub fn decode(data: &[u8], file: &str) -> Result<CaseParticles, CaseError> {
         }
     }
     Ok(CaseParticles { solid: p, walls, fluid })
+}
+
+/// Reads a section of site particles (walls, fluid) after its marker.
+fn sites(d: &mut Decoder, marker: &[u8; 4], what: &str) -> Result<SiteParticles, CaseError> {
+    if d.take(4, &format!("{what} section marker"))? != marker {
+        return Err(d.error(format!("missing {what} section marker: the file is corrupt")));
+    }
+    let n = d.u64(&format!("{what} particle count"))? as usize;
+    Ok(SiteParticles {
+        pos: d.pod(n, &format!("{what} positions"))?,
+        cell: d.pod(n, &format!("{what} cells"))?,
+        mk: d.pod(n, &format!("{what} mk"))?,
+    })
 }
 
 /// Writes a particle file atomically.

@@ -4,32 +4,37 @@
 //! back by the pin-ball contact of paper Eq. 26-29 in its rigid-wall limit
 //! (see [`WallParticles`]); the fluid's dynamic boundary particles will be these.
 
-/// Wall particles, struct of arrays, in row order (z, then x).
-///
-/// Contact with a wall is the pin-ball model of Eq. 26-29 with the wall taken
-/// as rigid and immovable: the reduced mass `m_I m_J / (m_I + m_J)` of Eq. 27
-/// becomes `m_I` (m_J -> infinity) and the reduced shear modulus of Eq. 28
-/// becomes `G_I` (G_J -> infinity); both radii are Dp / 2.
+/// Particles on lattice sites that carry no bonds (walls, fluid), struct of
+/// arrays, in row order (z, then x).
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct WallParticles {
+pub struct SiteParticles {
     /// Positions `(x, z)` \[m\] (lattice site centres).
     pub pos: Vec<[f64; 2]>,
     /// Integer lattice coordinates `(i, k)` (position = ((i + 1/2) dp, (k + 1/2) dp)).
     pub cell: Vec<[i32; 2]>,
-    /// Group number (mkbound) of each wall particle.
+    /// Group number (mkbound or mkfluid) of each particle.
     pub mk: Vec<u32>,
 }
 
-impl WallParticles {
-    /// Number of wall particles.
+impl SiteParticles {
+    /// Number of particles.
     pub fn len(&self) -> usize {
         self.pos.len()
     }
-    /// True when the case has no walls.
+    /// True when there are none.
     pub fn is_empty(&self) -> bool {
         self.pos.is_empty()
     }
 }
+
+/// Wall particles (`<setmkbound>`).
+///
+/// Contact with a wall is the pin-ball model of Eq. 26-29 with the wall taken
+/// as rigid and immovable: the reduced mass `m_I m_J / (m_I + m_J)` of Eq. 27
+/// becomes `m_I` (m_J -> infinity) and the reduced shear modulus of Eq. 28
+/// becomes `G_I` (G_J -> infinity); both radii are Dp / 2. For a fluid they
+/// are its dynamic boundary particles.
+pub type WallParticles = SiteParticles;
 
 /// The wall particles binned into square cells of size Dp whose corners lie
 /// on multiples of Dp, so that every wall particle sits at the centre of its

@@ -122,6 +122,15 @@ fn swl(f: &CpuFluid, x: f64, z: (f64, f64)) -> f64 {
     top
 }
 
+/// Surge front: the largest x of the active fluid particles with z in
+/// [z0, z1], plus dp/2 (NaN when there is none).
+fn front(f: &CpuFluid, z: (f64, f64)) -> f64 {
+    (0..f.len())
+        .filter(|&i| f.kind[i] == FluidKind::Fluid && f.excluded[i].is_none() && (z.0..=z.1).contains(&f.pos[i][1]))
+        .map(|i| f.pos[i][0] + 0.5 * f.set.dp)
+        .fold(f64::NAN, f64::max)
+}
+
 fn velocity_at(f: &CpuFluid, x: [f64; 2]) -> [f64; 2] {
     let k = &f.set.sph.kernel;
     let (mut num, mut den) = ([0.0; 2], 0.0);
@@ -182,7 +191,7 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
                 match x {
                     Gauge::Pressure { name, .. } => head.push_str(&format!(",{name} [Pa]")),
                     Gauge::Velocity { name, .. } => head.push_str(&format!(",{name} vx [m/s],{name} vz [m/s]")),
-                    Gauge::Swl { name, .. } => head.push_str(&format!(",{name} [m]")),
+                    Gauge::Swl { name, .. } | Gauge::Front { name, .. } => head.push_str(&format!(",{name} [m]")),
                 }
             }
             writeln!(w, "{head}").map_err(err)?;
@@ -210,6 +219,7 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
                             row.push_str(&format!(",{:.6e},{:.6e}", v[0], v[1]));
                         }
                         Gauge::Swl { x, z, .. } => row.push_str(&format!(",{:.6e}", swl(&fl, *x, *z))),
+                        Gauge::Front { z, .. } => row.push_str(&format!(",{:.6e}", front(&fl, *z))),
                     }
                 }
                 writeln!(w, "{row}").map_err(err)?;

@@ -103,21 +103,21 @@ fn csv_text(case: &str, refs: &[Reference], rows: &[Row]) -> String {
         "case,dp [m],backend,precision,particles,steps,wall [s],cpu_use [-],particle_steps_per_s,bond_updates_per_s,reference,quantity,measured,target,error [-],worst_at,samples,tolerance [-],pass\n",
     );
     for r in rows {
+        // The run's own columns, the same on each of its reference rows.
+        let run = format!(
+            "{case},{:e},{},{},{},{},{:.3},{:.3},{:.4e},{:.4e}",
+            r.dp,
+            r.backend,
+            r.precision,
+            r.particles,
+            r.steps,
+            r.wall,
+            r.cpu / r.wall,
+            r.particle_steps,
+            r.bond_updates
+        );
         for (k, re) in refs.iter().enumerate() {
-            let head = format!(
-                "{case},{:e},{},{},{},{},{:.3},{:.3},{:.4e},{:.4e},{},{}",
-                r.dp,
-                r.backend,
-                r.precision,
-                r.particles,
-                r.steps,
-                r.wall,
-                r.cpu / r.wall,
-                r.particle_steps,
-                r.bond_updates,
-                re.name,
-                re.quantity.keyword()
-            );
+            let head = format!("{run},{},{}", re.name, re.quantity.keyword());
             let tol = re.tolerance.map(|t| t.to_string()).unwrap_or_default();
             let cells = match (&r.failed, r.results.get(k)) {
                 (Some(e), _) => format!(",,,,,,{tol},run failed: {}", e.replace(',', ";")),
@@ -138,16 +138,7 @@ fn csv_text(case: &str, refs: &[Reference], rows: &[Row]) -> String {
         }
         if refs.is_empty() {
             s.push_str(&format!(
-                "{case},{:e},{},{},{},{},{:.3},{:.3},{:.4e},{:.4e},,,,,,,,,{}\n",
-                r.dp,
-                r.backend,
-                r.precision,
-                r.particles,
-                r.steps,
-                r.wall,
-                r.cpu / r.wall,
-                r.particle_steps,
-                r.bond_updates,
+                "{run},,,,,,,,,{}\n",
                 r.failed.as_deref().map(|e| format!("run failed: {}", e.replace(',', ";"))).unwrap_or_default()
             ));
         }
