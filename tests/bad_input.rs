@@ -343,7 +343,12 @@ fn empty_geometry() {
     let (input, _, line) = gencase_fails("empty_geometry/wall_mk_is_solid", "bad.xml", &text, &[]);
     assert_says(
         &line,
-        &[&at(&input, line_of(&text, "<setmkbound")), "<setmkbound>", "mk 1 is a solid group", "mk numbers of their own"],
+        &[
+            &at(&input, line_of(&text, "<setmkbound")),
+            "<setmkbound>",
+            "mk 1 is a solid group",
+            "mk numbers of their own",
+        ],
     );
 
     // An inverted domain.
@@ -459,22 +464,42 @@ fn wrong_version_particle_file() {
 
 #[test]
 fn bad_validation_references() {
-    let with = |r: &str| edit("</execution>", &format!("</execution>\n    <validation>\n        {r}\n    </validation>"));
+    let with = |r: &str| {
+        edit(
+            "</execution>",
+            &format!("</execution>\n    <validation>\n        {r}\n    </validation>"),
+        )
+    };
     // An unknown quantity.
     let text = with(r#"<reference name="E" quantity="youngs_modulus" value="1e9" />"#);
     let (input, _, line) = gencase_fails("bad_validation/quantity", "bad.xml", &text, &[]);
     assert_says(
         &line,
-        &[&at(&input, line_of(&text, "<reference")), "<reference>", "quantity = 'youngs_modulus'", "expected sif, sif_history"],
+        &[
+            &at(&input, line_of(&text, "<reference")),
+            "<reference>",
+            "quantity = 'youngs_modulus'",
+            "expected sif, sif_history",
+        ],
     );
     // A SIF in a case without cracks.
     let text = with(r#"<reference name="K" quantity="sif" value="1e6" />"#);
     let (input, _, line) = gencase_fails("bad_validation/no_crack", "bad.xml", &text, &[]);
-    assert_says(&line, &[&at(&input, line_of(&text, "<reference")), "the case has no <crack>", "needs one"]);
+    assert_says(
+        &line,
+        &[&at(&input, line_of(&text, "<reference")), "the case has no <crack>", "needs one"],
+    );
     // A reaction on a boundary that is not kinematic.
     let text = with(r#"<reference name="s" quantity="reaction_stress_at_first_fracture" boundary="right" value="1e6" />"#);
     let (input, _, line) = gencase_fails("bad_validation/reaction", "bad.xml", &text, &[]);
-    assert_says(&line, &[&at(&input, line_of(&text, "<reference")), "boundary 'right'", "<velocity> or <fixed>"]);
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(&text, "<reference")),
+            "boundary 'right'",
+            "<velocity> or <fixed>",
+        ],
+    );
     // A curve file that is not there, and one with a missing column.
     let text = with(r#"<reference name="c" quantity="first_fracture_time" file="nowhere.csv" value="1" />"#);
     let (input, _, line) = gencase_fails("bad_validation/attr", "bad.xml", &text, &[]);
@@ -483,9 +508,19 @@ fn bad_validation_references() {
     std::fs::write(d.join("curve.csv"), "# a curve\nt,k\n0,1\n1,2\n").unwrap();
     let base = include_str!("../xml_cases/C_dynamic_sif/CaseC_step_Def.xml");
     let bad = base.replace(r#"y_column="step" x_scale"#, r#"y_column="stepp" x_scale"#);
-    let (input, _, line) = gencase_fails("bad_validation/column", "bad.xml", &bad.replace("freund_curve.csv", &d.join("curve_missing.csv").display().to_string()), &[]);
+    let (input, _, line) = gencase_fails(
+        "bad_validation/column",
+        "bad.xml",
+        &bad.replace("freund_curve.csv", &d.join("curve_missing.csv").display().to_string()),
+        &[],
+    );
     assert_says(&line, &[&at(&input, line_of(&bad, "<reference")), "cannot read reference curve"]);
-    let (_, _, line) = gencase_fails("bad_validation/column2", "bad.xml", &bad.replace("freund_curve.csv", &d.join("curve.csv").display().to_string()), &[]);
+    let (_, _, line) = gencase_fails(
+        "bad_validation/column2",
+        "bad.xml",
+        &bad.replace("freund_curve.csv", &d.join("curve.csv").display().to_string()),
+        &[],
+    );
     assert_says(&line, &["curve.csv:2: ", "no column 't_over_tc'", "the header has: t, k"]);
 }
 
@@ -495,11 +530,25 @@ fn bad_fluid_input() {
     // An unknown kernel.
     let text = tank.replace(r#"<parameter key="Kernel" value="2""#, r#"<parameter key="Kernel" value="3""#);
     let (input, _, line) = gencase_fails("bad_fluid/kernel", "bad.xml", &text, &[]);
-    assert_says(&line, &[&at(&input, line_of(&text, r#"key="Kernel""#)), "<parameter>", "Kernel = '3'", "1 (cubic), 2 (wendland)"]);
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(&text, r#"key="Kernel""#)),
+            "<parameter>",
+            "Kernel = '3'",
+            "1 (cubic), 2 (wendland)",
+        ],
+    );
     // An SPH parameter in a solid case.
-    let text = edit("<parameters>", "<parameters>\n            <parameter key=\"Visco\" value=\"0.1\" />");
+    let text = edit(
+        "<parameters>",
+        "<parameters>\n            <parameter key=\"Visco\" value=\"0.1\" />",
+    );
     let (input, _, line) = gencase_fails("bad_fluid/no_fluid", "bad.xml", &text, &[]);
-    assert_says(&line, &[&at(&input, line_of(&text, r#"key="Visco""#)), "the geometry draws no fluid"]);
+    assert_says(
+        &line,
+        &[&at(&input, line_of(&text, r#"key="Visco""#)), "the geometry draws no fluid"],
+    );
     // Both coefh and hdp.
     let text = tank.replace("<cflnumber", "<coefh value=\"1.2\" />\n            <cflnumber");
     let (input, _, line) = gencase_fails("bad_fluid/coefh_hdp", "bad.xml", &text, &[]);
@@ -510,7 +559,12 @@ fn bad_fluid_input() {
         .replace("</geometry>", "</geometry><materials><material name=\"s\" E=\"1e9\" nu=\"0.3\" rho=\"1000\" model=\"plane_strain\" /></materials><solids><solid mk=\"5\" material=\"s\" /></solids>");
     let d = scratch("bad_input/bad_fluid/coupled");
     std::fs::write(d.join("case.in.xml"), &text).unwrap();
-    let g = std::process::Command::new(env!("CARGO_BIN_EXE_gencase")).arg(d.join("case.in.xml")).arg(d.join("out")).arg("--quiet").output().unwrap();
+    let g = std::process::Command::new(env!("CARGO_BIN_EXE_gencase"))
+        .arg(d.join("case.in.xml"))
+        .arg(d.join("out"))
+        .arg("--quiet")
+        .output()
+        .unwrap();
     assert!(g.status.success(), "{}", String::from_utf8_lossy(&g.stderr));
     let line = solver_fails(&d.join("out"));
     assert_says(&line, &["both a solid and a fluid", "not in this version"]);

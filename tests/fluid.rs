@@ -19,7 +19,10 @@ fn hydrostatic_tank_settles_to_rho_g_h() {
     let d = pipeline("xml_cases/hydrostatic_tank/Tank_Def.xml", "tank", &[], &["--threads", "2"]);
     let summary = std::fs::read_to_string(d.join("Run.summary")).unwrap();
     assert!(summary.contains("excluded 0 "), "no particle leaves the tank: {summary}");
-    assert!(d.join("PartFluid.pvd").exists() && d.join("vtk/PartFluid_0010.vtu").exists(), "11 VTK outputs");
+    assert!(
+        d.join("PartFluid.pvd").exists() && d.join("vtk/PartFluid_0010.vtu").exists(),
+        "11 VTK outputs"
+    );
     let g = csv(&d.join("Gauges.csv"));
     let (dp, depth, z) = (0.01, 0.3, 0.03);
     let expected = 1000.0 * 9.81 * (depth - z);

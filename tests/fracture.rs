@@ -158,7 +158,11 @@ fn block_dropped_on_a_wall_stops_on_it_without_passing_in() {
     let e = csv(&d.join("Run.csv"));
     // Mechanical energy: kinetic + strain + potential (m g z of the mean height).
     let z0 = rows[0].4;
-    let mech: Vec<f64> = e.iter().zip(&rows).map(|(r, row)| r[3] + r[4] + 200.0 * m * g * (row.4 - z0)).collect();
+    let mech: Vec<f64> = e
+        .iter()
+        .zip(&rows)
+        .map(|(r, row)| r[3] + r[4] + 200.0 * m * g * (row.4 - z0))
+        .collect();
     let (e0, emax) = (mech[0], mech.iter().copied().fold(f64::MIN, f64::max));
     let last = *rows.last().unwrap();
     let contact = rows.iter().find(|r| r.2 > -0.5).map(|r| r.0).unwrap_or(f64::NAN);
@@ -176,7 +180,11 @@ fn block_dropped_on_a_wall_stops_on_it_without_passing_in() {
     // the wall particles in the dimples between them and touch at a height
     // of sqrt(1 - 1/4) = 0.87 Dp: contact by about 1.13 ms.
     assert!((0.95e-3..1.2e-3).contains(&contact), "contact at {contact} s");
-    assert!(min_dist > 0.95 * dp, "a solid particle came within {:.3} dp of a wall particle", min_dist / dp);
+    assert!(
+        min_dist > 0.95 * dp,
+        "a solid particle came within {:.3} dp of a wall particle",
+        min_dist / dp
+    );
     assert!(emax <= e0 * 1.001, "the contact created energy: {e0} -> {emax}");
     // The fall is stopped: no downward motion left, no rebound, and the block
     // rests on the wall particles (bottom row between 0.85 and 1 Dp above the
@@ -187,5 +195,9 @@ fn block_dropped_on_a_wall_stops_on_it_without_passing_in() {
     // A wall of particles is rough: normal-only contact on its bumps takes
     // the horizontal motion too (the model has no friction parameter), but
     // never speeds the block up.
-    assert!(last.1.abs() < 0.5, "mean horizontal velocity {} m/s (0.5 before the impact)", last.1);
+    assert!(
+        last.1.abs() < 0.5,
+        "mean horizontal velocity {} m/s (0.5 before the impact)",
+        last.1
+    );
 }

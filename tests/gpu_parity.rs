@@ -401,7 +401,9 @@ fn only_the_kernels_a_case_needs_are_built() {
         let case = parse_case(&text, file, Path::new("."), &[("dp".into(), "2e-3".into())]).unwrap();
         let all = build_case_particles(&case).unwrap();
         let bc = BoundarySetup::new(&case, &all.solid).unwrap();
-        let mut k = GpuSolid::new(ctx.clone(), &case, &all.solid, &all.walls, &bc).unwrap().built_kernels();
+        let mut k = GpuSolid::new(ctx.clone(), &case, &all.solid, &all.walls, &bc)
+            .unwrap()
+            .built_kernels();
         k.sort_unstable();
         k
     };
@@ -442,7 +444,9 @@ fn wall_contact_matches_on_a_block_pressed_into_a_wall() {
     // The block 1.3 mm down (0.3 Dp into the wall's top row), shifted 0.3 Dp
     // sideways (oblique contact normals), falling at 1 m/s with some noise.
     let mut r = Lcg(5);
-    let u: Vec<[f64; 2]> = (0..p.len()).map(|_| [0.3e-3 + 2e-6 * r.next(), -1.3e-3 + 2e-6 * r.next()]).collect();
+    let u: Vec<[f64; 2]> = (0..p.len())
+        .map(|_| [0.3e-3 + 2e-6 * r.next(), -1.3e-3 + 2e-6 * r.next()])
+        .collect();
     let v: Vec<[f64; 2]> = (0..p.len()).map(|_| [0.5 + 0.1 * r.next(), -1.0 + 0.1 * r.next()]).collect();
     let dt = 1e-7;
     let fi = force_input(&case, &bc, Damping::Fixed(0.0), false);

@@ -144,7 +144,11 @@ fn case_c_errors(file: &str, name: &str, sigma: &str, ramp: bool, from: f64) -> 
             continue;
         }
         samples += 1;
-        let reference = if ramp { 10.0 / 3.0 * a * (x - 1.0).powf(1.5) } else { a * (x - 1.0).sqrt() };
+        let reference = if ramp {
+            10.0 / 3.0 * a * (x - 1.0).powf(1.5)
+        } else {
+            a * (x - 1.0).sqrt()
+        };
         let k = stress_intensity(&fronts[0], &s.fields, p.dp);
         let e = [k.k_i / norm / reference - 1.0, k.k_i_sigma_n / norm / reference - 1.0];
         for j in 0..2 {

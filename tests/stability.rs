@@ -27,7 +27,11 @@ fn energies(dir: &Path) -> Vec<(f64, f64)> {
 
 /// dt_crit that gencase recorded in the resolved case.
 fn dt_crit(dir: &Path) -> f64 {
-    lpmsph::case::read_case(&dir.join("case.xml"), &[]).unwrap().resolved.unwrap().dt_crit
+    lpmsph::case::read_case(&dir.join("case.xml"), &[])
+        .unwrap()
+        .resolved
+        .unwrap()
+        .dt_crit
 }
 
 /// gencase + solver; returns the directory and the solver's output (not asserted).
@@ -87,7 +91,11 @@ fn time_step_bound_is_sharp_for_ordinary_stiff_and_auxetic_materials() {
             &[("nu", nu), ("dt", &below), ("tmax", &tmax), ("tout", "1e-5")],
             &[],
         );
-        assert!(out.status.success(), "nu = {nu}, 0.99 dt_crit: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "nu = {nu}, 0.99 dt_crit: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let (_, drift) = drift_after_pulse(&energies(&d));
         // 1.01 x the bound: the health checks stop the run with a diagnosis.
         let above = format!("{:.6e}", 1.01 * crit);
@@ -102,7 +110,10 @@ fn time_step_bound_is_sharp_for_ordinary_stiff_and_auxetic_materials() {
         println!("nu = {nu}: dt_crit = {crit:.4e} s; 0.99 x: completed, energy drift {drift:.1e}; 1.01 x: {line}");
         assert!(drift < 1e-3, "nu = {nu}: energy drift {drift} at 0.99 dt_crit");
         assert!(!out2.status.success(), "nu = {nu}: a step 1 % above the bound ran to the end");
-        assert!(line.contains("health check failed") && line.contains("Last good snapshot"), "{line}");
+        assert!(
+            line.contains("health check failed") && line.contains("Last good snapshot"),
+            "{line}"
+        );
         assert!(line.contains("time step"), "the diagnosis names the likely cause: {line}");
         assert!(!d2.join("Run.summary").exists(), "a stopped run must not look complete");
         // The snapshots written before the stop are sane.
@@ -122,7 +133,10 @@ fn stiff_and_auxetic_materials_keep_their_moduli() {
         // The relaxation stops at the f32 residual floor slightly short of
         // equilibrium for these (sxx 1 % low, as measured); the moduli come
         // from the strain field and stay within 0.3 %.
-        assert!((sxx - 1.0).abs() < 0.02 && szz.abs() < 0.02, "nu = {nu}: interior stress {sxx}, {szz}");
+        assert!(
+            (sxx - 1.0).abs() < 0.02 && szz.abs() < 0.02,
+            "nu = {nu}: interior stress {sxx}, {szz}"
+        );
         assert!((e - 1.0).abs() < 0.01, "nu = {nu}: E measured / input = {e}");
         assert!((n - 1.0).abs() < 0.01, "nu = {nu}: nu measured / input = {n}");
     }
@@ -136,7 +150,12 @@ fn stiffness_contrast_of_1e6_reflects_like_a_free_end_and_stays_stable() {
     // reflected pulse passes from 25 to 40 us (the one reflected again at the
     // held left end arrives at 41.5 us).
     let p = csv(&d.join("Probe_x050.csv"));
-    let impulse = |a: f64, b: f64| -> f64 { p.windows(2).filter(|w| w[1][0] > a && w[1][0] <= b).map(|w| w[1][3] * (w[1][0] - w[0][0])).sum() };
+    let impulse = |a: f64, b: f64| -> f64 {
+        p.windows(2)
+            .filter(|w| w[1][0] > a && w[1][0] <= b)
+            .map(|w| w[1][3] * (w[1][0] - w[0][0]))
+            .sum()
+    };
     let incident = impulse(0.0, 2.45e-5);
     let reflected = impulse(2.45e-5, 4.1e-5);
     let expected = 7800.0 * 6020.24 * 1e-6;
@@ -167,7 +186,11 @@ fn impact_at_100_m_s_on_a_wall_stays_bounded() {
     let eend = e.last().unwrap().1;
     println!(
         "impact 100 m/s: {}, energy {e0:.4e} J -> max {emax:.4e} J, end {eend:.4e} J",
-        if out.status.success() { "ran to the end".to_string() } else { format!("stopped: {}", err.trim()) }
+        if out.status.success() {
+            "ran to the end".to_string()
+        } else {
+            format!("stopped: {}", err.trim())
+        }
     );
     // Either it runs to the end with bounded energy (the contact only takes
     // energy out; gravity adds 0.2 mJ), or it stops with a diagnosis.
@@ -177,7 +200,10 @@ fn impact_at_100_m_s_on_a_wall_stays_bounded() {
         let walls = lpmsph::io::particle_file::read(&d.join("particles.lpm")).unwrap().walls;
         let top = walls.pos.iter().map(|w| w[1]).fold(f64::MIN, f64::max);
         let lowest = p.pos.iter().zip(&s.fields.u).map(|(a, u)| a[1] + u[1]).fold(f64::MAX, f64::min);
-        assert!(lowest > top + 0.5e-3, "the block went into the wall: lowest particle at {lowest}, wall top {top}");
+        assert!(
+            lowest > top + 0.5e-3,
+            "the block went into the wall: lowest particle at {lowest}, wall top {top}"
+        );
     } else {
         assert!(err.contains("health check failed"), "{err}");
     }

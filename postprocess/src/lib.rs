@@ -23,7 +23,9 @@ pub struct Run {
 /// Loads the case and particles of `case_dir` and lists the snapshots of `run_dir`.
 pub fn load_run(run_dir: &Path, case_dir: &Path) -> Result<Run, String> {
     let case = lpmsph::case::read_case(&case_dir.join("case.xml"), &[]).map_err(|e| e.to_string())?;
-    let particles = lpmsph::io::particle_file::read(&case_dir.join("particles.lpm")).map_err(|e| e.to_string())?.solid;
+    let particles = lpmsph::io::particle_file::read(&case_dir.join("particles.lpm"))
+        .map_err(|e| e.to_string())?
+        .solid;
     let snapshots = snapshot::list(run_dir);
     if snapshots.is_empty() {
         return Err(format!(

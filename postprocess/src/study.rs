@@ -68,7 +68,9 @@ pub fn curve_error(samples: &[(f64, f64)], points: &[(f64, f64)], from: f64, to:
         .map(|&(x, y)| (x, y, interpolate(points, x)))
         .collect();
     if inside.is_empty() {
-        return Err(format!("no sample between x = {from:e} and {to:e}: is TimeMax or TimeOut too coarse?"));
+        return Err(format!(
+            "no sample between x = {from:e} and {to:e}: is TimeMax or TimeOut too coarse?"
+        ));
     }
     let mut worst = (0.0f64, inside[0]);
     for &s in &inside {
@@ -97,7 +99,11 @@ pub fn curve_error(samples: &[(f64, f64)], points: &[(f64, f64)], from: f64, to:
 pub fn measure(r: &Reference, run_dir: &Path, case_dir: &Path) -> Result<Measured, String> {
     let scalar = |m: f64| -> Result<Measured, String> {
         let Target::Value(t) = r.target else {
-            return Err(format!("reference '{}': a {} is compared with value=, not a curve", r.name, r.quantity.keyword()));
+            return Err(format!(
+                "reference '{}': a {} is compared with value=, not a curve",
+                r.name,
+                r.quantity.keyword()
+            ));
         };
         Ok(Measured {
             value: m,
@@ -155,7 +161,10 @@ pub fn measure(r: &Reference, run_dir: &Path, case_dir: &Path) -> Result<Measure
                 })
                 .collect();
             if rows.len() < 2 || rows[rows.len() - 1].0 < t_f {
-                return Err(format!("{}: no reaction sample after the first fracture at t = {t_f:e} s", path.display()));
+                return Err(format!(
+                    "{}: no reaction sample after the first fracture at t = {t_f:e} s",
+                    path.display()
+                ));
             }
             scalar(interpolate(&rows, t_f))
         }

@@ -6,8 +6,8 @@ use super::{Damping, Energies, ForceInput, ForceReductions, Health, IntegrateInp
 use crate::case::Case;
 use crate::model::lattice::{opposite, NO_NEIGHBOUR, SLOTS, SLOT_LAYER};
 use crate::model::particles::SolidParticles;
-use crate::model::walls::{WallCells, WallParticles};
 use crate::model::real::Real;
+use crate::model::walls::{WallCells, WallParticles};
 use crate::solver::boundary::BoundarySetup;
 use crate::stages::bond::{bond_force, bond_stiffness, kinematics, BondKinematics, SlotGeometry};
 use rayon::prelude::*;
@@ -272,7 +272,9 @@ impl<R: Real> CpuSolid<R> {
     /// accelerations. The walls were binned once; each particle looks at the
     /// 3 x 3 cells around its current position.
     fn wall_forces(&mut self, dt: f64) {
-        let (Some(c), Some(w)) = (self.collision.as_ref(), self.walls.as_ref()) else { return };
+        let (Some(c), Some(w)) = (self.collision.as_ref(), self.walls.as_ref()) else {
+            return;
+        };
         let h = c.dp;
         let r = 0.5 * h;
         let this = &*self;

@@ -431,7 +431,9 @@ impl CpuFluid {
     pub fn momentum(&self) -> [f64; 2] {
         (0..self.len())
             .filter(|&i| self.kind[i] == FluidKind::Fluid && self.active(i))
-            .fold([0.0; 2], |m, i| [m[0] + self.mass[i] * self.vel[i][0], m[1] + self.mass[i] * self.vel[i][1]])
+            .fold([0.0; 2], |m, i| {
+                [m[0] + self.mass[i] * self.vel[i][0], m[1] + self.mass[i] * self.vel[i][1]]
+            })
     }
 
     /// Pressure at a point: the Shepard-normalised SPH interpolation of the

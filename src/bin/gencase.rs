@@ -56,8 +56,18 @@ fn run(args: &Args) -> Result<(), String> {
     std::fs::create_dir_all(&args.outdir).map_err(|e| format!("{}: cannot create: {e}", args.outdir.display()))?;
     // Stale outputs of an earlier run would look like results of this one.
     for stale in [
-        "Run.summary", "Run.csv", "Part.pvd", "SIF.csv", "Probes.csv", "Walls.vtu", "Fluid.vtu", "initial.vtu", "removed_bonds.vtu",
-        "RunFluid.csv", "PartFluid.pvd", "Gauges.csv",
+        "Run.summary",
+        "Run.csv",
+        "Part.pvd",
+        "SIF.csv",
+        "Probes.csv",
+        "Walls.vtu",
+        "Fluid.vtu",
+        "initial.vtu",
+        "removed_bonds.vtu",
+        "RunFluid.csv",
+        "PartFluid.pvd",
+        "Gauges.csv",
     ] {
         let _ = std::fs::remove_file(args.outdir.join(stale));
     }
@@ -77,8 +87,7 @@ fn run(args: &Args) -> Result<(), String> {
         }
     }
     let w = |r: Result<(), String>| r;
-    w(lpmsph::io::particle_file::write(&args.outdir.join("particles.lpm"), &all)
-        .map_err(|e| format!("{}: {e}", args.outdir.display())))?;
+    w(lpmsph::io::particle_file::write(&args.outdir.join("particles.lpm"), &all).map_err(|e| format!("{}: {e}", args.outdir.display())))?;
     if !particles.is_empty() {
         w(summary::write_initial_vtu(&args.outdir.join("initial.vtu"), particles))?;
         w(summary::write_removed_bonds_vtu(
@@ -95,7 +104,10 @@ fn run(args: &Args) -> Result<(), String> {
         w(lpmsph::io::vtk::write_vtu(
             &args.outdir.join("Fluid.vtu"),
             &pts,
-            vec![lpmsph::io::vtk::Field::Int("Mk".into(), all.fluid.mk.iter().map(|&m| m as i32).collect())],
+            vec![lpmsph::io::vtk::Field::Int(
+                "Mk".into(),
+                all.fluid.mk.iter().map(|&m| m as i32).collect(),
+            )],
         ))?;
     }
     let xml = summary::resolved_case_xml(&tree, &case.name, &dir, particles.len(), particles.intact_bond_count(), dt_crit);

@@ -166,7 +166,10 @@ pub(super) fn parse_fluid_constants(cx: &Ctx, c: &Element) -> R<FluidConstants> 
             "cflnumber" => {
                 let v = positive(el)?;
                 if v > 0.5 {
-                    return Err(cx.err(el, format!("cflnumber = {v}: above 0.5 the symplectic step is unstable (DualSPHysics uses 0.1-0.3)")));
+                    return Err(cx.err(
+                        el,
+                        format!("cflnumber = {v}: above 0.5 the symplectic step is unstable (DualSPHysics uses 0.1-0.3)"),
+                    ));
                 }
                 k.cfl = v;
             }
@@ -197,7 +200,11 @@ pub(super) fn parse_sph_options<'e>(cx: &Ctx, get: &dyn Fn(&str) -> Option<(&'e 
                 el,
                 format!(
                     "{key} = '{v}': expected {}",
-                    options.iter().map(|(n, name)| format!("{n} ({name})")).collect::<Vec<_>>().join(", ")
+                    options
+                        .iter()
+                        .map(|(n, name)| format!("{n} ({name})"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 ),
             )),
         }
@@ -228,11 +235,16 @@ pub(super) fn parse_sph_options<'e>(cx: &Ctx, get: &dyn Fn(&str) -> Option<(&'e 
         o.visco_bound_factor = v;
     }
     let delta = match num("DensityDTvalue")? {
-        Some((v, el)) if !(0.0..=1.0).contains(&v) => return Err(cx.err(el, format!("DensityDTvalue = {v} must lie in [0, 1] (usually 0.1)"))),
+        Some((v, el)) if !(0.0..=1.0).contains(&v) => {
+            return Err(cx.err(el, format!("DensityDTvalue = {v} must lie in [0, 1] (usually 0.1)")))
+        }
         Some((v, _)) => v,
         None => 0.1,
     };
-    if let Some((k, _)) = choice("DensityDT", &[("0", "none"), ("1", "molteni"), ("2", "fourtakas"), ("3", "fourtakas_full")])? {
+    if let Some((k, _)) = choice(
+        "DensityDT",
+        &[("0", "none"), ("1", "molteni"), ("2", "fourtakas"), ("3", "fourtakas_full")],
+    )? {
         o.diffusion = match k {
             0 => DensityDiffusion::None,
             1 => DensityDiffusion::Molteni(delta),
@@ -261,7 +273,10 @@ pub(super) fn parse_sph_options<'e>(cx: &Ctx, get: &dyn Fn(&str) -> Option<(&'e 
     o.rho_limits = (lo, hi_v);
     if let Some((v, el)) = num("PartsOutMax")? {
         if !(0.0..=1.0).contains(&v) {
-            return Err(cx.err(el, format!("PartsOutMax = {v} must lie in [0, 1] (a fraction of the fluid particles)")));
+            return Err(cx.err(
+                el,
+                format!("PartsOutMax = {v} must lie in [0, 1] (a fraction of the fluid particles)"),
+            ));
         }
         o.parts_out_max = v;
     }
@@ -334,7 +349,10 @@ pub(super) fn parse_gauges(cx: &Ctx, g: &Element) -> R<Gauges> {
     for e in &g.children {
         let name = cx.req_str(e, "name")?.to_string();
         if !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
-            return Err(cx.err(e, format!("gauge name '{name}' must use letters, digits, '_' or '-' (it names a CSV column)")));
+            return Err(cx.err(
+                e,
+                format!("gauge name '{name}' must use letters, digits, '_' or '-' (it names a CSV column)"),
+            ));
         }
         if list.iter().any(|x| x.name() == name) {
             return Err(cx.err(e, format!("gauge name '{name}' given twice")));
@@ -349,14 +367,22 @@ pub(super) fn parse_gauges(cx: &Ctx, g: &Element) -> R<Gauges> {
                 }
             }
             kind => {
-                let attrs: &[&str] = if kind == "swl" { &["name", "x", "z0", "z1"] } else { &["name", "z0", "z1"] };
+                let attrs: &[&str] = if kind == "swl" {
+                    &["name", "x", "z0", "z1"]
+                } else {
+                    &["name", "z0", "z1"]
+                };
                 cx.check(e, attrs, &[])?;
                 let (z0, z1) = (cx.req_f64(e, "z0")?, cx.req_f64(e, "z1")?);
                 if z1 <= z0 {
                     return Err(cx.err(e, format!("z1 = {z1} must exceed z0 = {z0}")));
                 }
                 if kind == "swl" {
-                    Gauge::Swl { name, x: cx.req_f64(e, "x")?, z: (z0, z1) }
+                    Gauge::Swl {
+                        name,
+                        x: cx.req_f64(e, "x")?,
+                        z: (z0, z1),
+                    }
                 } else {
                     Gauge::Front { name, z: (z0, z1) }
                 }

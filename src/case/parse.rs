@@ -239,7 +239,16 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     let mut constants_el = None;
     if let Some(c) = cx.one_child(casedef, "constantsdef")? {
         const CONSTANTS: [&str; 10] = [
-            "gravity", "rhop0", "hswl", "gamma", "speedsystem", "coefsound", "speedsound", "coefh", "hdp", "cflnumber",
+            "gravity",
+            "rhop0",
+            "hswl",
+            "gamma",
+            "speedsystem",
+            "coefsound",
+            "speedsound",
+            "coefh",
+            "hdp",
+            "cflnumber",
         ];
         cx.check(c, &[], &CONSTANTS)?;
         for name in CONSTANTS {
@@ -289,7 +298,15 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     cx.check(
         main,
         &[],
-        &["setmksolid", "setmkbound", "setmkfluid", "setdrawmode", "drawbox", "drawpolygon", "drawcircle"],
+        &[
+            "setmksolid",
+            "setmkbound",
+            "setmkfluid",
+            "setdrawmode",
+            "drawbox",
+            "drawpolygon",
+            "drawcircle",
+        ],
     )?;
     let mut commands = Vec::new();
     for c in &main.children {
@@ -607,7 +624,10 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         cx.check(sp, &[], &["relaxation", "probes", "gauges"])?;
         if let Some(g) = cx.one_child(sp, "gauges")? {
             if !commands.iter().any(|c| matches!(c, Command::SetMkFluid { .. })) {
-                return Err(cx.err(g, "<gauges> measure the fluid, but the geometry draws no fluid (<setmkfluid>)".into()));
+                return Err(cx.err(
+                    g,
+                    "<gauges> measure the fluid, but the geometry draws no fluid (<setmkfluid>)".into(),
+                ));
             }
             gauges = Some(super::fluid::parse_gauges(&cx, g)?);
         }
@@ -666,7 +686,10 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     let params = cx.req_child(exe, "parameters")?;
     cx.check(params, &[], &["parameter"])?;
     let mut map: BTreeMap<&str, (&Element, &str)> = BTreeMap::new();
-    let keys: Vec<&str> = ["TimeMax", "TimeOut", "DtSafety", "Dt"].into_iter().chain(super::fluid::SPH_KEYS).collect();
+    let keys: Vec<&str> = ["TimeMax", "TimeOut", "DtSafety", "Dt"]
+        .into_iter()
+        .chain(super::fluid::SPH_KEYS)
+        .collect();
     for p in &params.children {
         cx.check(p, &["key", "value", "auto"], &[])?;
         let key = cx.req_str(p, "key")?;
@@ -674,9 +697,16 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             return Err(cx.err(p, format!("unknown parameter key '{key}' (expected one of: {})", keys.join(", "))));
         }
         if cx.bool_attr(p, "auto", false)? && key != "DtMin" && key != "Dt" {
-            return Err(cx.err(p, format!("parameter '{key}' has no automatic value (auto=\"true\" applies to Dt and DtMin)")));
+            return Err(cx.err(
+                p,
+                format!("parameter '{key}' has no automatic value (auto=\"true\" applies to Dt and DtMin)"),
+            ));
         }
-        let val = if cx.bool_attr(p, "auto", false)? { "auto" } else { cx.req_str(p, "value")? };
+        let val = if cx.bool_attr(p, "auto", false)? {
+            "auto"
+        } else {
+            cx.req_str(p, "value")?
+        };
         if map.insert(key, (p, val)).is_some() {
             return Err(cx.err(p, format!("parameter '{key}' given twice")));
         }

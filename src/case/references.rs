@@ -122,9 +122,9 @@ fn read_curve(cx: &Ctx, el: &Element, file: &str, xc: &str, yc: &str) -> R<Vec<(
         if head.is_none() {
             let h: Vec<String> = cells.iter().map(|c| c.to_string()).collect();
             let find = |c: &str| {
-                h.iter().position(|x| x == c).ok_or_else(|| {
-                    CaseError::at(&shown, i + 1, "", format!("no column '{c}' (the header has: {})", h.join(", ")))
-                })
+                h.iter()
+                    .position(|x| x == c)
+                    .ok_or_else(|| CaseError::at(&shown, i + 1, "", format!("no column '{c}' (the header has: {})", h.join(", "))))
             };
             idx = (find(xc)?, find(yc)?);
             head = Some(h);
@@ -138,13 +138,19 @@ fn read_curve(cx: &Ctx, el: &Element, file: &str, xc: &str, yc: &str) -> R<Vec<(
                     &shown,
                     i + 1,
                     "",
-                    format!("expected numbers in columns '{xc}' and '{yc}' of {} columns, found '{l}'", head.as_ref().map_or(0, |h| h.len())),
+                    format!(
+                        "expected numbers in columns '{xc}' and '{yc}' of {} columns, found '{l}'",
+                        head.as_ref().map_or(0, |h| h.len())
+                    ),
                 ))
             }
         }
     }
     if points.len() < 2 {
-        return Err(cx.err(el, format!("reference curve '{shown}' has {} points: at least 2 are needed", points.len())));
+        return Err(cx.err(
+            el,
+            format!("reference curve '{shown}' has {} points: at least 2 are needed", points.len()),
+        ));
     }
     if points.windows(2).any(|w| w[1].0 <= w[0].0) {
         return Err(cx.err(el, format!("reference curve '{shown}': column '{xc}' must increase strictly")));
@@ -193,13 +199,36 @@ pub(super) fn parse_validation(cx: &Ctx, el: Option<&Element>, cracks: &[Crack],
                 let mut a = value_attrs.clone();
                 a.extend(["crack", "estimator"]);
                 cx.check(r, &a, &[])?;
-                (Quantity::Sif { crack: crack()?, sigma_n: sigma_n()? }, false)
+                (
+                    Quantity::Sif {
+                        crack: crack()?,
+                        sigma_n: sigma_n()?,
+                    },
+                    false,
+                )
             }
             "sif_history" => {
                 let mut a: Vec<&str> = common.to_vec();
-                a.extend(["crack", "estimator", "file", "x_column", "y_column", "x_scale", "y_scale", "from", "to", "norm"]);
+                a.extend([
+                    "crack",
+                    "estimator",
+                    "file",
+                    "x_column",
+                    "y_column",
+                    "x_scale",
+                    "y_scale",
+                    "from",
+                    "to",
+                    "norm",
+                ]);
                 cx.check(r, &a, &[])?;
-                (Quantity::SifHistory { crack: crack()?, sigma_n: sigma_n()? }, true)
+                (
+                    Quantity::SifHistory {
+                        crack: crack()?,
+                        sigma_n: sigma_n()?,
+                    },
+                    true,
+                )
             }
             "first_fracture_time" => {
                 cx.check(r, &value_attrs, &[])?;
@@ -214,7 +243,12 @@ pub(super) fn parse_validation(cx: &Ctx, el: Option<&Element>, cracks: &[Crack],
                     .iter()
                     .position(|x| x.name == b && x.kind.constrained() != [false, false] && x.selection.face.is_some())
                     .ok_or_else(|| {
-                        cx.err(r, format!("boundary '{b}' is not a <velocity> or <fixed> condition on a face (only those have a reaction stress)"))
+                        cx.err(
+                            r,
+                            format!(
+                                "boundary '{b}' is not a <velocity> or <fixed> condition on a face (only those have a reaction stress)"
+                            ),
+                        )
                     })?;
                 (Quantity::ReactionStressAtFirstFracture { boundary }, false)
             }
@@ -230,14 +264,21 @@ pub(super) fn parse_validation(cx: &Ctx, el: Option<&Element>, cracks: &[Crack],
             let (xc, yc) = (cx.req_str(r, "x_column")?, cx.req_str(r, "y_column")?);
             let xs = product(cx, r, "x_scale")?.unwrap_or(1.0);
             let ys = product(cx, r, "y_scale")?.unwrap_or(1.0);
-            let points: Vec<(f64, f64)> = read_curve(cx, r, file, xc, yc)?.into_iter().map(|(x, y)| (x * xs, y * ys)).collect();
+            let points: Vec<(f64, f64)> = read_curve(cx, r, file, xc, yc)?
+                .into_iter()
+                .map(|(x, y)| (x * xs, y * ys))
+                .collect();
             let (lo, hi) = (points[0].0, points[points.len() - 1].0);
             let from = cx.opt_f64(r, "from")?.map(|x| x * xs).unwrap_or(lo);
             let to = cx.opt_f64(r, "to")?.map(|x| x * xs).unwrap_or(hi);
             if !(from < to && from >= lo - 1e-12 * lo.abs() && to <= hi + 1e-12 * hi.abs()) {
                 return Err(cx.err(
                     r,
-                    format!("from/to must give an interval inside the curve's x range ({} .. {} before x_scale)", lo / xs, hi / xs),
+                    format!(
+                        "from/to must give an interval inside the curve's x range ({} .. {} before x_scale)",
+                        lo / xs,
+                        hi / xs
+                    ),
                 ));
             }
             let norm = match cx.attr(r, "norm").map(str::trim) {

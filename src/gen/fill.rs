@@ -3,9 +3,9 @@
 
 use super::crack::{self, apply_cracks};
 use crate::case::{Case, CaseError, Command, Shape};
+use crate::model::fluid::FluidParticles;
 use crate::model::lattice::{NO_NEIGHBOUR, SLOTS, SLOT_OFFSETS};
 use crate::model::particles::SolidParticles;
-use crate::model::fluid::FluidParticles;
 use crate::model::walls::{CaseParticles, WallParticles};
 use std::collections::HashMap;
 
@@ -157,7 +157,10 @@ pub fn build_case_particles(case: &Case) -> Result<CaseParticles, CaseError> {
     let solid = if sites.iter().any(|s| s.kind == SiteKind::Solid) {
         solid_from_sites(case, &sites)?
     } else {
-        SolidParticles { dp: case.dp, ..Default::default() }
+        SolidParticles {
+            dp: case.dp,
+            ..Default::default()
+        }
     };
     Ok(CaseParticles { solid, walls, fluid })
 }

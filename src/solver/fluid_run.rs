@@ -181,7 +181,11 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
     );
     log::info!("stages: sph (cell list, interaction, symplectic step); backend: cpu f64, {threads} thread(s)");
     let mut run_csv = std::io::BufWriter::new(std::fs::File::create(out.join("RunFluid.csv")).map_err(err)?);
-    writeln!(run_csv, "time [s],step,dt [s],kinetic_energy [J],fluid_active,excluded_domain,excluded_density,excluded_nonfinite,wall_time [s]").map_err(err)?;
+    writeln!(
+        run_csv,
+        "time [s],step,dt [s],kinetic_energy [J],fluid_active,excluded_domain,excluded_density,excluded_nonfinite,wall_time [s]"
+    )
+    .map_err(err)?;
     let gauges = f.gauges.as_ref();
     let mut gauge_csv = match gauges {
         Some(g) => {
@@ -208,7 +212,11 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
     loop {
         let finished = fl.time >= case.exec.time_max - eps;
         if let (Some(g), Some(w)) = (gauges, gauge_csv.as_mut()) {
-            let due = if g.interval > 0.0 { fl.time >= next_gauge - eps } else { fl.time >= next_out - eps || finished };
+            let due = if g.interval > 0.0 {
+                fl.time >= next_gauge - eps
+            } else {
+                fl.time >= next_out - eps || finished
+            };
             if due {
                 let mut row = format!("{:.9e}", fl.time);
                 for x in &g.list {
@@ -235,7 +243,13 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
             let pts: Vec<[f64; 3]> = idx.iter().map(|&i| [fl.pos[i][0], 0.0, fl.pos[i][1]]).collect();
             let mk: Vec<i32> = idx
                 .iter()
-                .map(|&i| if i < nf { all.fluid.mk[i] as i32 } else { all.walls.mk[i - nf] as i32 })
+                .map(|&i| {
+                    if i < nf {
+                        all.fluid.mk[i] as i32
+                    } else {
+                        all.walls.mk[i - nf] as i32
+                    }
+                })
                 .collect();
             write_vtu(
                 &out.join(&name),
@@ -245,7 +259,10 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
                     Field::Scalar("Rhop".into(), idx.iter().map(|&i| fl.rho[i]).collect()),
                     Field::Scalar("Press".into(), idx.iter().map(|&i| fl.pressure(i)).collect()),
                     Field::Int("Mk".into(), mk),
-                    Field::Int("Type".into(), idx.iter().map(|&i| if fl.kind[i] == FluidKind::Fluid { 0 } else { 1 }).collect()),
+                    Field::Int(
+                        "Type".into(),
+                        idx.iter().map(|&i| if fl.kind[i] == FluidKind::Fluid { 0 } else { 1 }).collect(),
+                    ),
                 ],
             )?;
             pvd.push((fl.time, name));
@@ -280,7 +297,15 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
         if finished {
             break;
         }
-        fl.step().map_err(|e| format!("health check failed at step {}: {e}. Last good snapshot: {}", fl.steps, pvd.last().map(|p| out.join(&p.1).display().to_string()).unwrap_or_else(|| "none".into())))?;
+        fl.step().map_err(|e| {
+            format!(
+                "health check failed at step {}: {e}. Last good snapshot: {}",
+                fl.steps,
+                pvd.last()
+                    .map(|p| out.join(&p.1).display().to_string())
+                    .unwrap_or_else(|| "none".into())
+            )
+        })?;
         let out_n: usize = fl.excluded_counts().iter().sum();
         if out_n as f64 > f.options.parts_out_max * nf as f64 {
             return Err(format!(

@@ -8,8 +8,8 @@ use crate::backend::{Damping, ForceInput, IntegrateInput, SolidBackend};
 use crate::case::Case;
 use crate::gen::select;
 use crate::model::particles::SolidParticles;
-use crate::model::walls::WallParticles;
 use crate::model::real::Precision;
+use crate::model::walls::WallParticles;
 use crate::stages::{Stage, StagePlan};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -58,7 +58,13 @@ impl BackendChoice {
 }
 
 /// Opens the backend the options ask for.
-fn open_gpu(case: &Case, p: &SolidParticles, walls: &WallParticles, bc: &BoundarySetup, choice: BackendChoice) -> Result<Option<GpuSolid>, String> {
+fn open_gpu(
+    case: &Case,
+    p: &SolidParticles,
+    walls: &WallParticles,
+    bc: &BoundarySetup,
+    choice: BackendChoice,
+) -> Result<Option<GpuSolid>, String> {
     let fallback = |why: String| -> Result<Option<GpuSolid>, String> {
         if choice == BackendChoice::Gpu {
             Err(format!("--backend gpu: {why}"))
@@ -167,7 +173,10 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
         .build()
         .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
     if !all.fluid.is_empty() {
-        let f = case.fluid.as_ref().ok_or_else(|| format!("{}: fluid particles but no fluid in the case", part_path.display()))?;
+        let f = case
+            .fluid
+            .as_ref()
+            .ok_or_else(|| format!("{}: fluid particles but no fluid in the case", part_path.display()))?;
         if !particles.is_empty() {
             return Err(format!(
                 "{}: the case has both a solid and a fluid: their coupling (paper 2.3) is not in this version yet, which runs solid-only and fluid-only cases",

@@ -46,7 +46,12 @@ impl Kernel {
             KernelKind::Wendland => 7.0 / (4.0 * pi * h * h),
             KernelKind::Cubic => 10.0 / (7.0 * pi * h * h),
         };
-        let mut k = Self { kind, h, ad, inv_w_dp: 0.0 };
+        let mut k = Self {
+            kind,
+            h,
+            ad,
+            inv_w_dp: 0.0,
+        };
         if kind == KernelKind::Cubic {
             k.inv_w_dp = 1.0 / k.w(dp);
         }
@@ -126,7 +131,12 @@ pub struct Tait {
 impl Tait {
     /// The equation of state for rho0, gamma and c0.
     pub fn new(rho0: f64, gamma: f64, c0: f64) -> Self {
-        Self { rho0, gamma, c0, b: c0 * c0 * rho0 / gamma }
+        Self {
+            rho0,
+            gamma,
+            c0,
+            b: c0 * c0 * rho0 / gamma,
+        }
     }
 
     /// Pressure \[Pa\].

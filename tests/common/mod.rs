@@ -136,4 +136,3 @@ pub fn uniaxial(model: &str, nu: f64, precision: &str) -> (f64, f64, f64, f64) {
     };
     (sxx / 1e5, szz / 1e5, e_meas / 1e9, nu_meas / nu)
 }
-

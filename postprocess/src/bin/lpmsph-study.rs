@@ -23,7 +23,10 @@ use std::process::{Command, ExitCode};
 
 /// Error against resolution and run time for one case.
 #[derive(Parser, Debug)]
-#[command(version, about = "Runs a case over resolutions, backends and precisions and reports its error against the references of <validation> (lpmsph)")]
+#[command(
+    version,
+    about = "Runs a case over resolutions, backends and precisions and reports its error against the references of <validation> (lpmsph)"
+)]
 struct Args {
     /// The case (XML with a <vars> entry for the resolution).
     case: PathBuf,
@@ -139,7 +142,10 @@ fn csv_text(case: &str, refs: &[Reference], rows: &[Row]) -> String {
         if refs.is_empty() {
             s.push_str(&format!(
                 "{run},,,,,,,,,{}\n",
-                r.failed.as_deref().map(|e| format!("run failed: {}", e.replace(',', ";"))).unwrap_or_default()
+                r.failed
+                    .as_deref()
+                    .map(|e| format!("run failed: {}", e.replace(',', ";")))
+                    .unwrap_or_default()
             ));
         }
     }
@@ -208,7 +214,16 @@ fn plot(path: &Path, title: &str, xlabel: &str, data: &[(String, Vec<(f64, f64)>
         .label_style(("sans-serif", 15))
         .draw()
         .map_err(|e| err(&e))?;
-    let colours = [RED, BLUE, GREEN, MAGENTA, CYAN, BLACK, RGBColor(230, 130, 0), RGBColor(120, 60, 160)];
+    let colours = [
+        RED,
+        BLUE,
+        GREEN,
+        MAGENTA,
+        CYAN,
+        BLACK,
+        RGBColor(230, 130, 0),
+        RGBColor(120, 60, 160),
+    ];
     for (k, (name, pts)) in data.iter().enumerate() {
         let c = colours[k % colours.len()];
         chart
@@ -264,7 +279,11 @@ fn run(a: &Args) -> Result<bool, String> {
     }
     let case = read_case(&a.case, &first).map_err(|e| e.to_string())?;
     if !case.vars.iter().any(|(k, _)| *k == a.dp_var) {
-        return Err(format!("{}: no <var name=\"{}\"> sets the resolution (use --dp-var)", a.case.display(), a.dp_var));
+        return Err(format!(
+            "{}: no <var name=\"{}\"> sets the resolution (use --dp-var)",
+            a.case.display(),
+            a.dp_var
+        ));
     }
     let refs = case.references.clone();
     let out = a.out.clone().unwrap_or_else(|| PathBuf::from(format!("study_{}", case.name)));
@@ -299,7 +318,10 @@ fn read_rows(path: &Path, refs: &[Reference]) -> Result<Vec<Row>, String> {
         let f = |k: usize| c[k].parse::<f64>().unwrap_or(f64::NAN);
         let (dp, backend, precision) = (f(1), c[2].to_string(), c[3].to_string());
         let k = refs.iter().position(|r| r.name == c[10]);
-        let idx = match rows.iter().position(|r| r.dp == dp && r.backend == backend && r.precision == precision) {
+        let idx = match rows
+            .iter()
+            .position(|r| r.dp == dp && r.backend == backend && r.precision == precision)
+        {
             Some(i) => i,
             None => {
                 rows.push(Row {
@@ -355,7 +377,11 @@ fn run_all(a: &Args, case_name: &str, refs: &[Reference], out: &Path) -> Result<
                 let name = format!("dp{dp:e}_{backend}_{precision}");
                 let dir = out.join("runs").join(&name);
                 let mut g = Command::new(&gencase);
-                g.arg(&a.case).arg(&dir).arg("--quiet").arg("--var").arg(format!("{}={dp}", a.dp_var));
+                g.arg(&a.case)
+                    .arg(&dir)
+                    .arg("--quiet")
+                    .arg("--var")
+                    .arg(format!("{}={dp}", a.dp_var));
                 for v in &a.vars {
                     g.arg("--var").arg(v);
                 }
@@ -444,7 +470,11 @@ fn finish_study(
                 let p = observed_order(&d, &e);
                 let shown = p.map(|p| format!("{p:.3}")).unwrap_or_else(|| "n/a".into());
                 orders.push_str(&format!("{},{backend},{precision},{},{shown}\n", re.name, d.len()));
-                order_lines.push(format!("{} ({backend} {precision}): observed order {shown} over {} resolutions", re.name, d.len()));
+                order_lines.push(format!(
+                    "{} ({backend} {precision}): observed order {shown} over {} resolutions",
+                    re.name,
+                    d.len()
+                ));
             }
         }
     }
@@ -457,8 +487,20 @@ fn finish_study(
         let by_dp = series(refs, rows, |r| r.dp);
         let by_wall = series(refs, rows, |r| r.wall);
         if !by_dp.is_empty() {
-            plot(&out.join("error_vs_dp.png"), &format!("{case_name}: error against resolution"), "Dp [m]", &by_dp, &bands)?;
-            plot(&out.join("error_vs_wall.png"), &format!("{case_name}: error against run time"), "wall time [s]", &by_wall, &bands)?;
+            plot(
+                &out.join("error_vs_dp.png"),
+                &format!("{case_name}: error against resolution"),
+                "Dp [m]",
+                &by_dp,
+                &bands,
+            )?;
+            plot(
+                &out.join("error_vs_wall.png"),
+                &format!("{case_name}: error against run time"),
+                "wall time [s]",
+                &by_wall,
+                &bands,
+            )?;
             made.extend(["error_vs_dp.png", "error_vs_wall.png"]);
         }
     }

@@ -205,14 +205,19 @@ impl GpuSolid {
         };
         // Collision cells of size Dp over the case's domain, corners on
         // multiples of Dp (the walls sit at cell centres).
-        let wall_cells = (case.collision.is_some() && !walls.is_empty())
-            .then(|| WallCells::for_domain(walls, case.pointmin, case.pointmax, p.dp));
+        let wall_cells =
+            (case.collision.is_some() && !walls.is_empty()).then(|| WallCells::for_domain(walls, case.pointmin, case.pointmax, p.dp));
         let collision = case.collision.map(|c| {
             let g = wall_cells
                 .clone()
                 .unwrap_or_else(|| WallCells::for_domain(&WallParticles::default(), case.pointmin, case.pointmax, p.dp));
             let (nx, nz) = (g.n[0] as u32, g.n[1] as u32);
-            scene.grid = [(g.origin[0] as f64 * p.dp) as f32, (g.origin[1] as f64 * p.dp) as f32, p.dp as f32, c.k as f32];
+            scene.grid = [
+                (g.origin[0] as f64 * p.dp) as f32,
+                (g.origin[1] as f64 * p.dp) as f32,
+                p.dp as f32,
+                c.k as f32,
+            ];
             scene.grid_n = [nx, nz, nx * nz, params::CELL_CAP];
             nx as u64 * nz as u64
         });
