@@ -5,15 +5,6 @@
 mod common;
 use common::*;
 
-fn csv(path: &std::path::Path) -> Vec<Vec<f64>> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect())
-        .collect()
-}
-
 #[test]
 fn hydrostatic_tank_settles_to_rho_g_h() {
     let d = pipeline("xml_cases/hydrostatic_tank/Tank_Def.xml", "tank", &[], &["--threads", "2"]);

@@ -3,24 +3,6 @@
 
 mod common;
 use common::*;
-use std::path::Path;
-
-/// Rows of a CSV with a one-line header.
-fn csv(path: &Path) -> Vec<Vec<f64>> {
-    let text = std::fs::read_to_string(path).unwrap();
-    text.lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect())
-        .collect()
-}
-
-fn summary_value(dir: &Path, key: &str) -> String {
-    let s = std::fs::read_to_string(dir.join("Run.summary")).unwrap();
-    s.lines()
-        .find_map(|l| l.strip_prefix(&format!("{key} ")))
-        .unwrap_or_else(|| panic!("{key} missing in {s}"))
-        .to_string()
-}
 
 const SIGMA_CRIT: f64 = 2.666e6;
 

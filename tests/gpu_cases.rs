@@ -38,13 +38,6 @@ fn k_history(dir: &Path) -> Vec<(f64, f64)> {
         .collect()
 }
 
-fn summary_value(dir: &Path, key: &str) -> String {
-    let s = std::fs::read_to_string(dir.join("Run.summary")).unwrap();
-    s.lines()
-        .find_map(|l| l.strip_prefix(&format!("{key} ")).map(str::to_string))
-        .unwrap_or_else(|| panic!("{key} not in Run.summary"))
-}
-
 #[test]
 fn case_a_static_sif_matches_the_cpu() {
     if skip() {

@@ -346,6 +346,37 @@ fn health_finds_the_fastest_and_the_first_non_finite_particle() {
     assert_eq!((cpu.health().non_finite, gpu.health().non_finite), (Some(700), Some(700)));
 }
 
+/// The accelerations the collision stage adds on the CPU and on the GPU, from
+/// the state (u, v) with dt = 1e-7 s.
+fn contact_accelerations(
+    cpu: &mut CpuSolid<f32>,
+    gpu: &mut GpuSolid,
+    case: &Case,
+    bc: &BoundarySetup,
+    u: &[[f64; 2]],
+    v: &[[f64; 2]],
+) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    let fi = force_input(case, bc, Damping::Fixed(0.0), false);
+    let mut added = Vec::new();
+    for s in [cpu as &mut dyn SolidBackend, gpu] {
+        s.set_state(u, v);
+        s.bond_sums();
+        s.bond_force(&fi);
+        let before = s.raw_state().acc;
+        s.collide(1e-7);
+        let after = s.raw_state().acc;
+        added.push(
+            after
+                .iter()
+                .zip(&before)
+                .map(|(a, b)| [a[0] - b[0], a[1] - b[1]])
+                .collect::<Vec<_>>(),
+        );
+    }
+    let g = added.pop().expect("two backends");
+    (added.pop().expect("two backends"), g)
+}
+
 #[test]
 fn collision_matches_on_overlapping_blocks() {
     let Some(ctx) = gpu() else { return };
@@ -365,19 +396,7 @@ fn collision_matches_on_overlapping_blocks() {
         })
         .collect();
     let v: Vec<[f64; 2]> = (0..p.len()).map(|i| [if p.mk[i] == 1 { 2.0 } else { 0.0 }, 0.0]).collect();
-    let dt = 1e-7;
-    let fi = force_input(&case, &bc, Damping::Fixed(0.0), false);
-    let mut acc = Vec::new();
-    for s in [&mut cpu as &mut dyn SolidBackend, &mut gpu] {
-        s.set_state(&u, &v);
-        s.bond_sums();
-        s.bond_force(&fi);
-        let before = s.raw_state().acc;
-        s.collide(dt);
-        acc.push((before, s.raw_state().acc));
-    }
-    let contact = |k: usize| -> Vec<[f64; 2]> { acc[k].1.iter().zip(&acc[k].0).map(|(a, b)| [a[0] - b[0], a[1] - b[1]]).collect() };
-    let (cc, cg) = (contact(0), contact(1));
+    let (cc, cg) = contact_accelerations(&mut cpu, &mut gpu, &case, &bc, &u, &v);
     let touched = cc.iter().filter(|a| a[0] != 0.0).count();
     let d = rel_diff(&cc, &cg);
     println!("collision: {touched} particles in contact, contact accelerations differ by {d:.2e} of the largest");
@@ -448,19 +467,7 @@ fn wall_contact_matches_on_a_block_pressed_into_a_wall() {
         .map(|_| [0.3e-3 + 2e-6 * r.next(), -1.3e-3 + 2e-6 * r.next()])
         .collect();
     let v: Vec<[f64; 2]> = (0..p.len()).map(|_| [0.5 + 0.1 * r.next(), -1.0 + 0.1 * r.next()]).collect();
-    let dt = 1e-7;
-    let fi = force_input(&case, &bc, Damping::Fixed(0.0), false);
-    let mut acc = Vec::new();
-    for s in [&mut cpu as &mut dyn SolidBackend, &mut gpu] {
-        s.set_state(&u, &v);
-        s.bond_sums();
-        s.bond_force(&fi);
-        let before = s.raw_state().acc;
-        s.collide(dt);
-        acc.push((before, s.raw_state().acc));
-    }
-    let contact = |k: usize| -> Vec<[f64; 2]> { acc[k].1.iter().zip(&acc[k].0).map(|(a, b)| [a[0] - b[0], a[1] - b[1]]).collect() };
-    let (cc, cg) = (contact(0), contact(1));
+    let (cc, cg) = contact_accelerations(&mut cpu, &mut gpu, &case, &bc, &u, &v);
     let touched = cc.iter().filter(|a| a[1] != 0.0).count();
     let d = rel_diff(&cc, &cg);
     println!("wall contact: {touched} particles touch the wall, contact accelerations differ by {d:.2e} of the largest");

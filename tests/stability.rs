@@ -9,17 +9,6 @@ use common::*;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-/// Rows of a CSV with one header line (unparsable cells are NaN).
-fn csv(path: &Path) -> Vec<Vec<f64>> {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .skip(1)
-        .map(|l| l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect())
-        .collect()
-}
-
 /// Total energy (kinetic + strain) of every output of a run.
 fn energies(dir: &Path) -> Vec<(f64, f64)> {
     csv(&dir.join("Run.csv")).iter().map(|r| (r[0], r[3] + r[4])).collect()
@@ -57,11 +46,7 @@ fn drift_after_pulse(e: &[(f64, f64)]) -> (f64, f64) {
 fn undamped_vibration_keeps_its_energy_over_1e5_steps_f32_and_f64() {
     for precision in ["f32", "f64"] {
         let d = pipeline(VIBRATION, &format!("vibration_{precision}"), &[], &["--precision", precision]);
-        let steps: u64 = std::fs::read_to_string(d.join("Run.summary"))
-            .unwrap()
-            .lines()
-            .find_map(|l| l.strip_prefix("steps ").map(|s| s.parse().unwrap()))
-            .unwrap();
+        let steps: u64 = summary_value(&d, "steps").parse().unwrap();
         let e = energies(&d);
         let (e0, drift) = drift_after_pulse(&e);
         println!(

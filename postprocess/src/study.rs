@@ -95,80 +95,113 @@ pub fn curve_error(samples: &[(f64, f64)], points: &[(f64, f64)], from: f64, to:
     })
 }
 
-/// Measures the run in `run_dir` (prepared by gencase in `case_dir`) against `r`.
-pub fn measure(r: &Reference, run_dir: &Path, case_dir: &Path) -> Result<Measured, String> {
-    let scalar = |m: f64| -> Result<Measured, String> {
-        let Target::Value(t) = r.target else {
-            return Err(format!(
-                "reference '{}': a {} is compared with value=, not a curve",
-                r.name,
-                r.quantity.keyword()
-            ));
-        };
-        Ok(Measured {
-            value: m,
-            target: t,
-            error: if t == 0.0 { m } else { m / t - 1.0 },
-            worst_at: None,
-        })
+/// A scalar measurement against a value reference.
+fn scalar(r: &Reference, m: f64) -> Result<Measured, String> {
+    let Target::Value(t) = r.target else {
+        return Err(format!(
+            "reference '{}': a {} is compared with value=, not a curve",
+            r.name,
+            r.quantity.keyword()
+        ));
     };
-    match &r.quantity {
-        Quantity::Sif { crack, sigma_n } | Quantity::SifHistory { crack, sigma_n } => {
-            let run = load_run(run_dir, case_dir)?;
-            let fronts = crack_fronts(&run.case, &run.particles);
+    Ok(Measured {
+        value: m,
+        target: t,
+        error: if t == 0.0 { m } else { m / t - 1.0 },
+        worst_at: None,
+    })
+}
+
+/// (time, K_I) of every snapshot (only the last one unless `history`) for
+/// each SIF reference of `refs`, read in one pass over the snapshots; None
+/// for the other references.
+fn sif_samples(refs: &[Reference], run_dir: &Path, case_dir: &Path) -> Result<Vec<Option<Vec<(f64, f64)>>>, String> {
+    let wanted: Vec<Option<(usize, bool)>> = refs
+        .iter()
+        .map(|r| match r.quantity {
+            Quantity::Sif { crack, sigma_n } | Quantity::SifHistory { crack, sigma_n } => Some((crack, sigma_n)),
+            _ => None,
+        })
+        .collect();
+    if wanted.iter().all(Option::is_none) {
+        return Ok(vec![None; refs.len()]);
+    }
+    let run = load_run(run_dir, case_dir)?;
+    let fronts = crack_fronts(&run.case, &run.particles);
+    let history = refs.iter().any(|r| matches!(r.quantity, Quantity::SifHistory { .. }));
+    let snaps = if history {
+        &run.snapshots[..]
+    } else {
+        &run.snapshots[run.snapshots.len() - 1..]
+    };
+    let mut out: Vec<Option<Vec<(f64, f64)>>> = wanted.iter().map(|w| w.map(|_| Vec::new())).collect();
+    for p in snaps {
+        let s = read_snapshot(&run, p)?;
+        for (w, o) in wanted.iter().zip(out.iter_mut()) {
+            let (Some((crack, sigma_n)), Some(o)) = (w, o) else { continue };
+            let name = &run.case.cracks[*crack].name;
             let front = fronts
                 .iter()
-                .find(|f| f.crack.name == run.case.cracks[*crack].name)
-                .ok_or_else(|| format!("{}: crack {crack} has no crack-front particle", case_dir.display()))?;
-            let k_of = |s: &lpmsph::io::snapshot::Snapshot| {
-                let k = stress_intensity(front, &s.fields, run.particles.dp);
-                if *sigma_n {
-                    k.k_i_sigma_n
-                } else {
-                    k.k_i
-                }
-            };
-            if let Target::Curve { points, from, to, norm } = &r.target {
-                let mut samples = Vec::with_capacity(run.snapshots.len());
-                for p in &run.snapshots {
-                    let s = read_snapshot(&run, p)?;
-                    samples.push((s.time, k_of(&s)));
-                }
-                curve_error(&samples, points, *from, *to, *norm)
-            } else {
-                let s = read_snapshot(&run, run.snapshots.last().expect("load_run checks"))?;
-                scalar(k_of(&s))
-            }
-        }
-        Quantity::FirstFractureTime => scalar(first_fracture_time(run_dir)?),
-        Quantity::ReactionStressAtFirstFracture { boundary } => {
-            let t_f = first_fracture_time(run_dir)?;
-            let case = lpmsph::case::read_case(&case_dir.join("case.xml"), &[]).map_err(|e| e.to_string())?;
-            let name = &case.boundaries[*boundary].name;
-            let path = run_dir.join("Reactions.csv");
-            let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-            let mut lines = text.lines();
-            let head: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-            let col = format!("{name} sigma_n [Pa]");
-            let c = head
-                .iter()
-                .position(|h| *h == col)
-                .ok_or_else(|| format!("{}: no column '{col}'", path.display()))?;
-            let rows: Vec<(f64, f64)> = lines
-                .filter_map(|l| {
-                    let v: Vec<&str> = l.split(',').collect();
-                    Some((v.first()?.parse().ok()?, v.get(c)?.parse().ok()?))
-                })
-                .collect();
-            if rows.len() < 2 || rows[rows.len() - 1].0 < t_f {
-                return Err(format!(
-                    "{}: no reaction sample after the first fracture at t = {t_f:e} s",
-                    path.display()
-                ));
-            }
-            scalar(interpolate(&rows, t_f))
+                .find(|f| &f.crack.name == name)
+                .ok_or_else(|| format!("{}: crack '{name}' has no crack-front particle", case_dir.display()))?;
+            let k = stress_intensity(front, &s.fields, run.particles.dp);
+            o.push((s.time, if *sigma_n { k.k_i_sigma_n } else { k.k_i }));
         }
     }
+    Ok(out)
+}
+
+/// Normal traction of boundary `boundary` in `Reactions.csv` at time `t`.
+fn reaction_stress_at(run_dir: &Path, case_dir: &Path, boundary: usize, t: f64) -> Result<f64, String> {
+    let case = lpmsph::case::read_case(&case_dir.join("case.xml"), &[]).map_err(|e| e.to_string())?;
+    let name = &case.boundaries[boundary].name;
+    let path = run_dir.join("Reactions.csv");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let col = format!("{name} sigma_n [Pa]");
+    let c = head
+        .iter()
+        .position(|h| *h == col)
+        .ok_or_else(|| format!("{}: no column '{col}'", path.display()))?;
+    let rows: Vec<(f64, f64)> = lines
+        .filter_map(|l| {
+            let v: Vec<&str> = l.split(',').collect();
+            Some((v.first()?.parse().ok()?, v.get(c)?.parse().ok()?))
+        })
+        .collect();
+    if rows.len() < 2 || rows[rows.len() - 1].0 < t {
+        return Err(format!(
+            "{}: no reaction sample after the first fracture at t = {t:e} s",
+            path.display()
+        ));
+    }
+    Ok(interpolate(&rows, t))
+}
+
+/// Measures the run in `run_dir` (prepared by gencase in `case_dir`) against
+/// every reference, reading each snapshot at most once.
+pub fn measure_all(refs: &[Reference], run_dir: &Path, case_dir: &Path) -> Vec<Result<Measured, String>> {
+    let sif = match sif_samples(refs, run_dir, case_dir) {
+        Ok(s) => s,
+        Err(e) => return refs.iter().map(|_| Err(e.clone())).collect(),
+    };
+    refs.iter()
+        .zip(sif)
+        .map(|(r, samples)| match (&r.quantity, samples) {
+            (Quantity::SifHistory { .. }, Some(samples)) => match &r.target {
+                Target::Curve { points, from, to, norm } => curve_error(&samples, points, *from, *to, *norm),
+                Target::Value(_) => Err(format!("reference '{}': a sif_history is compared with a curve", r.name)),
+            },
+            (Quantity::Sif { .. }, Some(samples)) => scalar(r, samples.last().expect("at least one snapshot").1),
+            (Quantity::FirstFractureTime, _) => scalar(r, first_fracture_time(run_dir)?),
+            (Quantity::ReactionStressAtFirstFracture { boundary }, _) => {
+                let t_f = first_fracture_time(run_dir)?;
+                scalar(r, reaction_stress_at(run_dir, case_dir, *boundary, t_f)?)
+            }
+            _ => unreachable!("sif_samples measures every SIF reference"),
+        })
+        .collect()
 }
 
 /// Observed order of convergence: the least-squares slope of ln|error|

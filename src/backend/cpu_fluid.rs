@@ -7,6 +7,7 @@
 //! Boundary particles obey continuity (fluid neighbours only) and the
 //! equation of state, never move, and keep rho >= rho0.
 
+use crate::model::walls::counting_sort;
 use crate::stages::sph::{pair, Side, SphConstants, Viscosity};
 use rayon::prelude::*;
 
@@ -64,12 +65,18 @@ pub struct CpuFluid {
     /// Masses.
     pub mass: Vec<f64>,
     /// Excluded particles (no longer interact), with the reason and time.
-    pub excluded: Vec<Option<(Exclusion, f64)>>,
+    excluded: Vec<Option<(Exclusion, f64)>>,
+    /// Excluded particles so far by reason (domain, density, non-finite).
+    excluded_by: [usize; 3],
     acc: Vec<[f64; 2]>,
     drho: Vec<f64>,
     visc_dt: Vec<f64>,
     /// SPS stress tau / rho per particle (xx, zz, xz) of the last interaction.
     tau: Vec<[f64; 3]>,
+    /// Pressure of each particle at the last interaction.
+    pressure: Vec<f64>,
+    /// State at the start of the step (the symplectic corrector starts from it).
+    start: (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<f64>),
     /// Simulated time.
     pub time: f64,
     /// Steps taken.
@@ -114,7 +121,6 @@ impl Cells {
 
     /// Counting sort of the active particles by cell.
     fn build(&mut self, pos: &[[f64; 2]], active: impl Fn(usize) -> bool) {
-        let cells = self.n[0] * self.n[1];
         let cell: Vec<u32> = pos
             .iter()
             .enumerate()
@@ -123,23 +129,7 @@ impl Cells {
                 _ => u32::MAX,
             })
             .collect();
-        self.start.iter_mut().for_each(|s| *s = 0);
-        for &c in &cell {
-            if c != u32::MAX {
-                self.start[c as usize + 1] += 1;
-            }
-        }
-        for c in 0..cells {
-            self.start[c + 1] += self.start[c];
-        }
-        let mut fill = self.start.clone();
-        self.order.resize(self.start[cells] as usize, 0);
-        for (i, &c) in cell.iter().enumerate() {
-            if c != u32::MAX {
-                self.order[fill[c as usize] as usize] = i as u32;
-                fill[c as usize] += 1;
-            }
-        }
+        counting_sort(&cell, self.n[0] * self.n[1], &mut self.start, &mut self.order);
     }
 
     /// Calls `f(j)` for every particle in the 3 x 3 cells around `p`.
@@ -174,10 +164,13 @@ impl CpuFluid {
             rho,
             mass,
             excluded: vec![None; n],
+            excluded_by: [0; 3],
             acc: vec![[0.0; 2]; n],
             drho: vec![0.0; n],
             visc_dt: vec![0.0; n],
             tau: vec![[0.0; 3]; n],
+            pressure: vec![0.0; n],
+            start: (Vec::new(), Vec::new(), Vec::new()),
             time: 0.0,
             steps: 0,
             last_dt: 0.0,
@@ -200,120 +193,139 @@ impl CpuFluid {
         self.set.sph.eos.pressure(self.rho[i])
     }
 
-    fn active(&self, i: usize) -> bool {
+    /// False once particle `i` is excluded.
+    pub fn is_active(&self, i: usize) -> bool {
         self.excluded[i].is_none()
     }
 
+    /// Why and when particle `i` was excluded.
+    pub fn exclusion(&self, i: usize) -> Option<(Exclusion, f64)> {
+        self.excluded[i]
+    }
+
+    /// The state of particle `i` as the pair terms see it.
+    #[inline]
+    fn side(&self, i: usize) -> Side {
+        Side {
+            pos: self.pos[i],
+            vel: self.vel[i],
+            rho: self.rho[i],
+            p: self.pressure[i],
+            mass: self.mass[i],
+        }
+    }
+
+    /// SPS stress tau / rho (xx, zz, xz) of fluid particle `i` from its
+    /// velocity gradient du_a/dx_b = -sum_j V_j (v_ij)_a F (r_ij)_b.
+    fn sps_tau(&self, i: usize) -> [f64; 3] {
+        if self.kind[i] != FluidKind::Fluid || !self.is_active(i) {
+            return [0.0; 3];
+        }
+        let c = &self.set.sph;
+        let delta = self.set.dp;
+        let (pi, vi) = (self.pos[i], self.vel[i]);
+        let mut g = [[0.0f64; 2]; 2];
+        self.cells.for_near(pi, |j| {
+            if j == i {
+                return;
+            }
+            let d = [pi[0] - self.pos[j][0], pi[1] - self.pos[j][1]];
+            let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
+            if r >= c.kernel.support() || r == 0.0 {
+                return;
+            }
+            let f = c.kernel.f(r);
+            let vj = self.mass[j] / self.rho[j];
+            let dv = [vi[0] - self.vel[j][0], vi[1] - self.vel[j][1]];
+            for a in 0..2 {
+                for b in 0..2 {
+                    g[a][b] -= vj * dv[a] * f * d[b];
+                }
+            }
+        });
+        let (sxx, szz, sxz) = (g[0][0], g[1][1], 0.5 * (g[0][1] + g[1][0]));
+        let s_mod = (2.0 * (sxx * sxx + szz * szz + 2.0 * sxz * sxz)).sqrt();
+        let nu_t = (SPS_CS * delta).powi(2) * s_mod;
+        let iso = 2.0 / 3.0 * (nu_t * (sxx + szz) + SPS_CI * delta * delta * s_mod * s_mod);
+        [2.0 * nu_t * sxx - iso, 2.0 * nu_t * szz - iso, 2.0 * nu_t * sxz]
+    }
+
+    /// Acceleration, density rate and viscous dt term of particle `i` from
+    /// its neighbours (`tau`: the SPS stresses, with laminar+SPS viscosity).
+    fn forces_of(&self, i: usize, tau: Option<&[[f64; 3]]>) -> ([f64; 2], f64, f64) {
+        if !self.is_active(i) {
+            return ([0.0; 2], 0.0, 0.0);
+        }
+        let c = &self.set.sph;
+        let si = self.side(i);
+        let fluid_i = self.kind[i] == FluidKind::Fluid;
+        let (mut a, mut drho, mut vdt) = ([0.0f64; 2], 0.0f64, 0.0f64);
+        self.cells.for_near(si.pos, |j| {
+            let fluid_j = self.kind[j] == FluidKind::Fluid;
+            if j == i || (!fluid_i && !fluid_j) {
+                return;
+            }
+            let sj = self.side(j);
+            let Some(t) = pair(c, &si, &sj, fluid_i, fluid_j) else { return };
+            drho += t.drho;
+            if !fluid_i {
+                return;
+            }
+            a[0] += t.acc[0];
+            a[1] += t.acc[1];
+            vdt = vdt.max(t.visc_dt);
+            if let Some(tau) = tau {
+                // SPS part of Eq. 17: m_j (tau_i/rho_i^2 + tau_j/rho_j^2) . grad W,
+                // with tau stored as tau / rho.
+                let d = [si.pos[0] - sj.pos[0], si.pos[1] - sj.pos[1]];
+                let f = c.kernel.f((d[0] * d[0] + d[1] * d[1]).sqrt());
+                let (ti, tj) = (tau[i], tau[j]);
+                let s = |k: usize| ti[k] / si.rho + tj[k] / sj.rho;
+                a[0] += sj.mass * (s(0) * d[0] + s(2) * d[1]) * f;
+                a[1] += sj.mass * (s(2) * d[0] + s(1) * d[1]) * f;
+            }
+        });
+        if fluid_i {
+            ([a[0] + self.set.gravity[0], a[1] + self.set.gravity[1]], drho, vdt)
+        } else {
+            ([0.0; 2], drho, 0.0)
+        }
+    }
+
     /// Forces and density rates at the current state (two passes with SPS:
-    /// strain rates, then forces).
+    /// strain rates, then forces), into the particles' buffers.
     fn interact(&mut self) {
         let excluded = &self.excluded;
         self.cells.build(&self.pos, |i| excluded[i].is_none());
-        let c = self.set.sph;
-        let pressure: Vec<f64> = self.rho.par_iter().with_min_len(1024).map(|&r| c.eos.pressure(r)).collect();
-        let this = &*self;
-        let side = |i: usize| Side {
-            pos: this.pos[i],
-            vel: this.vel[i],
-            rho: this.rho[i],
-            p: pressure[i],
-            mass: this.mass[i],
-        };
-        // SPS: tau / rho of each fluid particle from its velocity gradient.
-        let tau: Vec<[f64; 3]> = if let Viscosity::LaminarSps(_) = c.viscosity {
-            let delta = self.set.dp;
-            (0..self.len())
-                .into_par_iter()
+        let eos = self.set.sph.eos;
+        let mut pressure = std::mem::take(&mut self.pressure);
+        pressure
+            .par_iter_mut()
+            .zip(&self.rho)
+            .with_min_len(1024)
+            .for_each(|(p, &r)| *p = eos.pressure(r));
+        self.pressure = pressure;
+        let sps = matches!(self.set.sph.viscosity, Viscosity::LaminarSps(_));
+        let mut tau = std::mem::take(&mut self.tau);
+        if sps {
+            let this = &*self;
+            tau.par_iter_mut()
+                .enumerate()
                 .with_min_len(256)
-                .map(|i| {
-                    if this.kind[i] != FluidKind::Fluid || !this.active(i) {
-                        return [0.0; 3];
-                    }
-                    let (pi, vi) = (this.pos[i], this.vel[i]);
-                    // du_a/dx_b = -sum_j V_j (v_ij)_a F (r_ij)_b.
-                    let mut g = [[0.0f64; 2]; 2];
-                    this.cells.for_near(pi, |j| {
-                        if j == i {
-                            return;
-                        }
-                        let d = [pi[0] - this.pos[j][0], pi[1] - this.pos[j][1]];
-                        let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
-                        if r >= c.kernel.support() || r == 0.0 {
-                            return;
-                        }
-                        let f = c.kernel.f(r);
-                        let vj = this.mass[j] / this.rho[j];
-                        let dv = [vi[0] - this.vel[j][0], vi[1] - this.vel[j][1]];
-                        for a in 0..2 {
-                            for b in 0..2 {
-                                g[a][b] -= vj * dv[a] * f * d[b];
-                            }
-                        }
-                    });
-                    let (sxx, szz, sxz) = (g[0][0], g[1][1], 0.5 * (g[0][1] + g[1][0]));
-                    let s_mod = (2.0 * (sxx * sxx + szz * szz + 2.0 * sxz * sxz)).sqrt();
-                    let nu_t = (SPS_CS * delta).powi(2) * s_mod;
-                    let iso = 2.0 / 3.0 * (nu_t * (sxx + szz) + SPS_CI * delta * delta * s_mod * s_mod);
-                    [2.0 * nu_t * sxx - iso, 2.0 * nu_t * szz - iso, 2.0 * nu_t * sxz]
-                })
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let out: Vec<([f64; 2], f64, f64)> = (0..self.len())
-            .into_par_iter()
-            .with_min_len(256)
-            .map(|i| {
-                if !this.active(i) {
-                    return ([0.0; 2], 0.0, 0.0);
-                }
-                let si = side(i);
-                let fluid_i = this.kind[i] == FluidKind::Fluid;
-                let (mut a, mut drho, mut vdt) = ([0.0f64; 2], 0.0f64, 0.0f64);
-                this.cells.for_near(si.pos, |j| {
-                    if j == i {
-                        return;
-                    }
-                    let fluid_j = this.kind[j] == FluidKind::Fluid;
-                    if !fluid_i && !fluid_j {
-                        return;
-                    }
-                    let sj = side(j);
-                    if let Some(t) = pair(&c, &si, &sj, fluid_i, fluid_j) {
-                        drho += t.drho;
-                        if fluid_i {
-                            a[0] += t.acc[0];
-                            a[1] += t.acc[1];
-                            vdt = vdt.max(t.visc_dt);
-                            if !tau.is_empty() {
-                                // SPS part of Eq. 17: m_j (tau_i/rho_i + tau_j/rho_j)/rho . grad W,
-                                // with tau stored as tau / rho.
-                                let d = [si.pos[0] - sj.pos[0], si.pos[1] - sj.pos[1]];
-                                let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
-                                let f = c.kernel.f(r);
-                                let (ti, tj) = (tau[i], tau[j]);
-                                let s = |k: usize| ti[k] / si.rho + tj[k] / sj.rho;
-                                a[0] += sj.mass * (s(0) * d[0] + s(2) * d[1]) * f;
-                                a[1] += sj.mass * (s(2) * d[0] + s(1) * d[1]) * f;
-                            }
-                        }
-                    }
-                });
-                if fluid_i {
-                    a[0] += this.set.gravity[0];
-                    a[1] += this.set.gravity[1];
-                } else {
-                    a = [0.0; 2];
-                }
-                (a, drho, vdt)
-            })
-            .collect();
-        for (i, (a, d, v)) in out.into_iter().enumerate() {
-            self.acc[i] = a;
-            self.drho[i] = d;
-            self.visc_dt[i] = v;
+                .for_each(|(i, t)| *t = this.sps_tau(i));
         }
-        self.tau = tau;
+        let (mut acc, mut drho, mut vdt) = (
+            std::mem::take(&mut self.acc),
+            std::mem::take(&mut self.drho),
+            std::mem::take(&mut self.visc_dt),
+        );
+        let this = &*self;
+        acc.par_iter_mut()
+            .zip(drho.par_iter_mut().zip(vdt.par_iter_mut()))
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(i, (a, (d, v)))| (*a, *d, *v) = this.forces_of(i, sps.then_some(&tau[..])));
+        (self.acc, self.drho, self.visc_dt, self.tau) = (acc, drho, vdt, tau);
     }
 
     /// The variable time step from the last interaction (DualSPHysics):
@@ -322,7 +334,7 @@ impl CpuFluid {
         let h = self.set.sph.kernel.h;
         let c0 = self.set.sph.eos.c0;
         let (amax, vmax) = (0..self.len())
-            .filter(|&i| self.kind[i] == FluidKind::Fluid && self.active(i))
+            .filter(|&i| self.kind[i] == FluidKind::Fluid && self.is_active(i))
             .fold((0.0f64, 0.0f64), |(a, v), i| {
                 let ai = (self.acc[i][0].powi(2) + self.acc[i][1].powi(2)).sqrt();
                 (a.max(ai), v.max(self.visc_dt[i]))
@@ -343,11 +355,15 @@ impl CpuFluid {
                 self.set.dt_min, self.time
             ));
         }
-        let (r0, v0, rho0) = (self.pos.clone(), self.vel.clone(), self.rho.clone());
+        // The start of the step, in buffers kept from step to step.
+        let (mut r0, mut v0, mut rho0) = std::mem::take(&mut self.start);
+        r0.clone_from(&self.pos);
+        v0.clone_from(&self.vel);
+        rho0.clone_from(&self.rho);
         let rho_floor = self.set.sph.eos.rho0;
         // Predictor to n + 1/2.
         for i in 0..self.len() {
-            if !self.active(i) {
+            if !self.is_active(i) {
                 continue;
             }
             self.rho[i] = rho0[i] + 0.5 * dt * self.drho[i];
@@ -361,7 +377,7 @@ impl CpuFluid {
         self.interact();
         // Corrector.
         for i in 0..self.len() {
-            if !self.active(i) {
+            if !self.is_active(i) {
                 continue;
             }
             let eps = -(self.drho[i] / self.rho[i]) * dt;
@@ -377,6 +393,7 @@ impl CpuFluid {
                 }
             }
         }
+        self.start = (r0, v0, rho0);
         self.time += dt;
         self.steps += 1;
         self.last_dt = dt;
@@ -390,7 +407,7 @@ impl CpuFluid {
         let (lo, hi) = self.set.domain;
         let (rmin, rmax) = self.set.rho_limits;
         for i in 0..self.len() {
-            if self.kind[i] != FluidKind::Fluid || !self.active(i) {
+            if self.kind[i] != FluidKind::Fluid || !self.is_active(i) {
                 continue;
             }
             let (p, v, r) = (self.pos[i], self.vel[i], self.rho[i]);
@@ -405,6 +422,7 @@ impl CpuFluid {
             };
             if let Some(w) = why {
                 self.excluded[i] = Some((w, self.time));
+                self.excluded_by[w as usize] += 1;
                 self.vel[i] = [0.0; 2];
             }
         }
@@ -412,17 +430,13 @@ impl CpuFluid {
 
     /// Number of excluded fluid particles by reason (domain, density, non-finite).
     pub fn excluded_counts(&self) -> [usize; 3] {
-        let mut n = [0; 3];
-        for (w, _) in self.excluded.iter().flatten() {
-            n[*w as usize] += 1;
-        }
-        n
+        self.excluded_by
     }
 
     /// Kinetic energy of the active fluid particles \[J\] (per unit thickness).
     pub fn kinetic_energy(&self) -> f64 {
         (0..self.len())
-            .filter(|&i| self.kind[i] == FluidKind::Fluid && self.active(i))
+            .filter(|&i| self.kind[i] == FluidKind::Fluid && self.is_active(i))
             .map(|i| 0.5 * self.mass[i] * (self.vel[i][0].powi(2) + self.vel[i][1].powi(2)))
             .sum()
     }
@@ -430,31 +444,81 @@ impl CpuFluid {
     /// Total momentum of the active fluid particles \[kg m/s\].
     pub fn momentum(&self) -> [f64; 2] {
         (0..self.len())
-            .filter(|&i| self.kind[i] == FluidKind::Fluid && self.active(i))
+            .filter(|&i| self.kind[i] == FluidKind::Fluid && self.is_active(i))
             .fold([0.0; 2], |m, i| {
                 [m[0] + self.mass[i] * self.vel[i][0], m[1] + self.mass[i] * self.vel[i][1]]
             })
+    }
+
+    /// Kernel sum at a point: calls `add(i, w_i)` for every active fluid
+    /// particle with w_i = W(|x - x_i|) m_i / rho_i, and returns the sum of
+    /// the w_i (1 inside the fluid, about 0.5 at its surface).
+    fn kernel_sum(&self, x: [f64; 2], mut add: impl FnMut(usize, f64)) -> f64 {
+        let k = &self.set.sph.kernel;
+        let mut den = 0.0;
+        for i in 0..self.len() {
+            if self.kind[i] != FluidKind::Fluid || !self.is_active(i) {
+                continue;
+            }
+            let r = ((x[0] - self.pos[i][0]).powi(2) + (x[1] - self.pos[i][1]).powi(2)).sqrt();
+            let w = k.w(r) * self.mass[i] / self.rho[i];
+            if w > 0.0 {
+                add(i, w);
+                den += w;
+            }
+        }
+        den
     }
 
     /// Pressure at a point: the Shepard-normalised SPH interpolation of the
     /// fluid particles' pressures (DualSPHysics' MeasureTool), NaN when no
     /// fluid particle is within 2h.
     pub fn pressure_at(&self, x: [f64; 2]) -> f64 {
-        let (mut num, mut den) = (0.0, 0.0);
-        let k = &self.set.sph.kernel;
-        for i in 0..self.len() {
-            if self.kind[i] != FluidKind::Fluid || !self.active(i) {
-                continue;
-            }
-            let r = ((x[0] - self.pos[i][0]).powi(2) + (x[1] - self.pos[i][1]).powi(2)).sqrt();
-            let w = k.w(r) * self.mass[i] / self.rho[i];
-            num += w * self.pressure(i);
-            den += w;
-        }
+        let mut num = 0.0;
+        let den = self.kernel_sum(x, |i, w| num += w * self.pressure(i));
         if den > 0.0 {
             num / den
         } else {
             f64::NAN
         }
+    }
+
+    /// Velocity at a point (Shepard-normalised), NaN when no fluid is near.
+    pub fn velocity_at(&self, x: [f64; 2]) -> [f64; 2] {
+        let mut num = [0.0; 2];
+        let den = self.kernel_sum(x, |i, w| {
+            num[0] += w * self.vel[i][0];
+            num[1] += w * self.vel[i][1];
+        });
+        if den > 0.0 {
+            [num[0] / den, num[1] / den]
+        } else {
+            [f64::NAN; 2]
+        }
+    }
+
+    /// Free-surface elevation on the vertical `x` between `z.0` and `z.1`:
+    /// the highest z (in steps of dp/4) where the kernel sum of the fluid is
+    /// at least 0.5; NaN when there is none.
+    pub fn free_surface(&self, x: f64, z: (f64, f64)) -> f64 {
+        let dz = 0.25 * self.set.dp;
+        let mut top = f64::NAN;
+        let mut zz = z.0;
+        while zz <= z.1 {
+            if self.kernel_sum([x, zz], |_, _| {}) >= 0.5 {
+                top = zz;
+            }
+            zz += dz;
+        }
+        top
+    }
+
+    /// Surge front: the largest x of the active fluid particles with z in
+    /// `[z.0, z.1]`, plus dp/2 (NaN when there is none).
+    pub fn front(&self, z: (f64, f64)) -> f64 {
+        (0..self.len())
+            .filter(|&i| self.kind[i] == FluidKind::Fluid && self.is_active(i) && (z.0..=z.1).contains(&self.pos[i][1]))
+            .map(|i| self.pos[i][0] + 0.5 * self.set.dp)
+            .fold(f64::NAN, f64::max)
     }
 }

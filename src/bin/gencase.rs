@@ -96,19 +96,10 @@ fn run(args: &Args) -> Result<(), String> {
             &removed,
         ))?;
     }
-    if !all.walls.is_empty() {
-        w(summary::write_walls_vtu(&args.outdir.join("Walls.vtu"), &all.walls))?;
-    }
-    if !all.fluid.is_empty() {
-        let pts: Vec<[f64; 3]> = all.fluid.pos.iter().map(|q| [q[0], 0.0, q[1]]).collect();
-        w(lpmsph::io::vtk::write_vtu(
-            &args.outdir.join("Fluid.vtu"),
-            &pts,
-            vec![lpmsph::io::vtk::Field::Int(
-                "Mk".into(),
-                all.fluid.mk.iter().map(|&m| m as i32).collect(),
-            )],
-        ))?;
+    for (sites, file) in [(&all.walls, "Walls.vtu"), (&all.fluid, "Fluid.vtu")] {
+        if !sites.is_empty() {
+            w(summary::write_sites_vtu(&args.outdir.join(file), sites))?;
+        }
     }
     let xml = summary::resolved_case_xml(&tree, &case.name, &dir, particles.len(), particles.intact_bond_count(), dt_crit);
     // The resolved case is written last: a directory without it is incomplete.

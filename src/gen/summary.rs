@@ -5,7 +5,7 @@ use crate::case::xml::{to_xml, Element};
 use crate::io::vtk::{write_vtu, Field};
 use crate::model::lattice::{NO_NEIGHBOUR, SLOTS};
 use crate::model::particles::SolidParticles;
-use crate::model::walls::WallParticles;
+use crate::model::walls::SiteParticles;
 use std::path::Path;
 
 /// Serialises the resolved case: the tree with variables applied, absolute
@@ -63,8 +63,9 @@ pub fn write_initial_vtu(path: &Path, p: &SolidParticles) -> Result<(), String> 
     )
 }
 
-/// Writes the wall particles (static) with their group numbers to a `.vtu`.
-pub fn write_walls_vtu(path: &Path, w: &WallParticles) -> Result<(), String> {
+/// Writes bond-free lattice particles (walls, the initial fluid) with their
+/// group numbers to a `.vtu`.
+pub fn write_sites_vtu(path: &Path, w: &SiteParticles) -> Result<(), String> {
     let pts: Vec<[f64; 3]> = w.pos.iter().map(|q| [q[0], 0.0, q[1]]).collect();
     write_vtu(path, &pts, vec![Field::Int("Mk".into(), w.mk.iter().map(|&m| m as i32).collect())])
 }

@@ -63,21 +63,10 @@ impl WallCells {
             if x < 0 || z < 0 || x >= n[0] as i64 || z >= n[1] as i64 {
                 return None;
             }
-            cell_of.push(x as usize + z as usize * n[0]);
+            cell_of.push((x as usize + z as usize * n[0]) as u32);
         }
-        let mut start = vec![0u32; cells + 1];
-        for &c in &cell_of {
-            start[c + 1] += 1;
-        }
-        for c in 0..cells {
-            start[c + 1] += start[c];
-        }
-        let mut fill = start.clone();
-        let mut order = vec![0u32; walls.len()];
-        for (i, &c) in cell_of.iter().enumerate() {
-            order[fill[c] as usize] = i as u32;
-            fill[c] += 1;
-        }
+        let (mut start, mut order) = (Vec::new(), Vec::new());
+        counting_sort(&cell_of, cells, &mut start, &mut order);
         Some(Self { origin, n, start, order })
     }
 
@@ -104,6 +93,31 @@ impl WallCells {
         }
         let c = x as usize + z as usize * self.n[0];
         &self.order[self.start[c] as usize..self.start[c + 1] as usize]
+    }
+}
+
+/// Counting sort of items by cell: afterwards the items of cell c are
+/// `order[start[c]..start[c + 1]]`, in increasing item order. Items whose cell
+/// is `u32::MAX` are left out. Both vectors are resized (and reused) here.
+pub fn counting_sort(cell_of: &[u32], cells: usize, start: &mut Vec<u32>, order: &mut Vec<u32>) {
+    start.clear();
+    start.resize(cells + 1, 0);
+    for &c in cell_of {
+        if c != u32::MAX {
+            start[c as usize + 1] += 1;
+        }
+    }
+    for c in 0..cells {
+        start[c + 1] += start[c];
+    }
+    let mut fill = start[..cells].to_vec();
+    order.clear();
+    order.resize(start[cells] as usize, 0);
+    for (i, &c) in cell_of.iter().enumerate() {
+        if c != u32::MAX {
+            order[fill[c as usize] as usize] = i as u32;
+            fill[c as usize] += 1;
+        }
     }
 }
 

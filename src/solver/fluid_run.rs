@@ -97,60 +97,6 @@ pub fn build(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidResolved
     CpuFluid::new(set, kind, pos, rho, mass)
 }
 
-/// Free-surface elevation on the vertical x in [z0, z1]: the highest z (in
-/// steps of dp/4) where the Shepard sum of the fluid is at least half its
-/// interior value.
-fn swl(f: &CpuFluid, x: f64, z: (f64, f64)) -> f64 {
-    let k = &f.set.sph.kernel;
-    let dz = 0.25 * f.set.dp;
-    // The kernel sum of a full lattice of fluid: 1 (the kernel is normalised).
-    let mut top = f64::NAN;
-    let mut zz = z.0;
-    while zz <= z.1 {
-        let s: f64 = (0..f.len())
-            .filter(|&i| f.kind[i] == FluidKind::Fluid && f.excluded[i].is_none())
-            .map(|i| {
-                let r = ((x - f.pos[i][0]).powi(2) + (zz - f.pos[i][1]).powi(2)).sqrt();
-                k.w(r) * f.mass[i] / f.rho[i]
-            })
-            .sum();
-        if s >= 0.5 {
-            top = zz;
-        }
-        zz += dz;
-    }
-    top
-}
-
-/// Surge front: the largest x of the active fluid particles with z in
-/// [z0, z1], plus dp/2 (NaN when there is none).
-fn front(f: &CpuFluid, z: (f64, f64)) -> f64 {
-    (0..f.len())
-        .filter(|&i| f.kind[i] == FluidKind::Fluid && f.excluded[i].is_none() && (z.0..=z.1).contains(&f.pos[i][1]))
-        .map(|i| f.pos[i][0] + 0.5 * f.set.dp)
-        .fold(f64::NAN, f64::max)
-}
-
-fn velocity_at(f: &CpuFluid, x: [f64; 2]) -> [f64; 2] {
-    let k = &f.set.sph.kernel;
-    let (mut num, mut den) = ([0.0; 2], 0.0);
-    for i in 0..f.len() {
-        if f.kind[i] != FluidKind::Fluid || f.excluded[i].is_some() {
-            continue;
-        }
-        let r = ((x[0] - f.pos[i][0]).powi(2) + (x[1] - f.pos[i][1]).powi(2)).sqrt();
-        let w = k.w(r) * f.mass[i] / f.rho[i];
-        num[0] += w * f.vel[i][0];
-        num[1] += w * f.vel[i][1];
-        den += w;
-    }
-    if den > 0.0 {
-        [num[0] / den, num[1] / den]
-    } else {
-        [f64::NAN; 2]
-    }
-}
-
 /// Runs a fluid-only case; writes every output under `opts.out_dir`.
 pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOptions, threads: usize) -> Result<RunSummary, String> {
     let r = resolve(case, f, all)?;
@@ -223,11 +169,11 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
                     match x {
                         Gauge::Pressure { point, .. } => row.push_str(&format!(",{:.6e}", fl.pressure_at(*point))),
                         Gauge::Velocity { point, .. } => {
-                            let v = velocity_at(&fl, *point);
+                            let v = fl.velocity_at(*point);
                             row.push_str(&format!(",{:.6e},{:.6e}", v[0], v[1]));
                         }
-                        Gauge::Swl { x, z, .. } => row.push_str(&format!(",{:.6e}", swl(&fl, *x, *z))),
-                        Gauge::Front { z, .. } => row.push_str(&format!(",{:.6e}", front(&fl, *z))),
+                        Gauge::Swl { x, z, .. } => row.push_str(&format!(",{:.6e}", fl.free_surface(*x, *z))),
+                        Gauge::Front { z, .. } => row.push_str(&format!(",{:.6e}", fl.front(*z))),
                     }
                 }
                 writeln!(w, "{row}").map_err(err)?;
@@ -239,7 +185,7 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
         if fl.time >= next_out - eps || finished {
             let k = pvd.len();
             let name = format!("vtk/PartFluid_{k:04}.vtu");
-            let idx: Vec<usize> = (0..fl.len()).filter(|&i| fl.excluded[i].is_none()).collect();
+            let idx: Vec<usize> = (0..fl.len()).filter(|&i| fl.is_active(i)).collect();
             let pts: Vec<[f64; 3]> = idx.iter().map(|&i| [fl.pos[i][0], 0.0, fl.pos[i][1]]).collect();
             let mk: Vec<i32> = idx
                 .iter()
@@ -297,24 +243,28 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
         if finished {
             break;
         }
+        let last_good = |pvd: &[(f64, String)]| {
+            pvd.last()
+                .map(|p| out.join(&p.1).display().to_string())
+                .unwrap_or_else(|| "none".into())
+        };
         fl.step().map_err(|e| {
             format!(
                 "health check failed at step {}: {e}. Last good snapshot: {}",
                 fl.steps,
-                pvd.last()
-                    .map(|p| out.join(&p.1).display().to_string())
-                    .unwrap_or_else(|| "none".into())
+                last_good(&pvd)
             )
         })?;
-        let out_n: usize = fl.excluded_counts().iter().sum();
+        let excluded = fl.excluded_counts();
+        let out_n: usize = excluded.iter().sum();
         if out_n as f64 > f.options.parts_out_max * nf as f64 {
             return Err(format!(
                 "health check failed at step {}, t = {:.6e} s: {out_n} of {nf} fluid particles excluded (domain, density, NaN: {:?}), more than PartsOutMax = {}; usually the fluid leaves an open domain, or a too low speed of sound or too few boundary layers lets particles through the walls. Last good snapshot: {}",
                 fl.steps,
                 fl.time,
-                fl.excluded_counts(),
+                excluded,
                 f.options.parts_out_max,
-                pvd.last().map(|p| out.join(&p.1).display().to_string()).unwrap_or_else(|| "none".into())
+                last_good(&pvd)
             ));
         }
     }

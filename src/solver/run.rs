@@ -173,10 +173,9 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
         .build()
         .map_err(|e| format!("cannot start {threads} threads: {e}"))?;
     if !all.fluid.is_empty() {
-        let f = case
-            .fluid
-            .as_ref()
-            .ok_or_else(|| format!("{}: fluid particles but no fluid in the case", part_path.display()))?;
+        if case.fluid.is_none() {
+            return Err(format!("{}: fluid particles but no fluid in the case", part_path.display()));
+        }
         if !particles.is_empty() {
             return Err(format!(
                 "{}: the case has both a solid and a fluid: their coupling (paper 2.3) is not in this version yet, which runs solid-only and fluid-only cases",
@@ -186,15 +185,15 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
         if opts.backend == BackendChoice::Gpu {
             return Err("--backend gpu: the fluid runs on the CPU (float64) in this version; use --backend cpu or auto".into());
         }
-        if !walls.is_empty() && std::fs::canonicalize(&opts.out_dir).ok() != std::fs::canonicalize(&opts.case_dir).ok() {
-            crate::gen::summary::write_walls_vtu(&opts.out_dir.join("Walls.vtu"), walls)?;
-        }
+    }
+    // The walls are static: one file for ParaView beside the run's outputs.
+    if !walls.is_empty() && std::fs::canonicalize(&opts.out_dir).ok() != std::fs::canonicalize(&opts.case_dir).ok() {
+        crate::gen::summary::write_sites_vtu(&opts.out_dir.join("Walls.vtu"), walls)?;
+    }
+    if let (Some(f), false) = (&case.fluid, all.fluid.is_empty()) {
         return pool.install(|| super::fluid_run::run_fluid(&case, f, &all, opts, threads));
     }
     let bc = BoundarySetup::new(&case, particles).map_err(|e| e.to_string())?;
-    if !walls.is_empty() && std::fs::canonicalize(&opts.out_dir).ok() != std::fs::canonicalize(&opts.case_dir).ok() {
-        crate::gen::summary::write_walls_vtu(&opts.out_dir.join("Walls.vtu"), walls)?;
-    }
     let gpu = match (opts.backend, opts.precision) {
         (BackendChoice::Gpu, Precision::F64) => return Err(
             "--precision f64 runs on the CPU only (the GPU kernels are float32, which every GPU has): use --backend cpu or --precision f32"

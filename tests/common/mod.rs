@@ -136,3 +136,23 @@ pub fn uniaxial(model: &str, nu: f64, precision: &str) -> (f64, f64, f64, f64) {
     };
     (sxx / 1e5, szz / 1e5, e_meas / 1e9, nu_meas / nu)
 }
+
+/// Rows of a CSV with one header line; `#` comment lines are skipped and a
+/// cell that does not parse reads as NaN.
+pub fn csv(path: &Path) -> Vec<Vec<f64>> {
+    std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect())
+        .collect()
+}
+
+/// One value of a run's `Run.summary`.
+pub fn summary_value(dir: &Path, key: &str) -> String {
+    let s = std::fs::read_to_string(dir.join("Run.summary")).unwrap();
+    s.lines()
+        .find_map(|l| l.strip_prefix(&format!("{key} ")).map(str::to_string))
+        .unwrap_or_else(|| panic!("{key} missing in {s}"))
+}

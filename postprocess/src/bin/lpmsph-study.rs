@@ -16,7 +16,7 @@
 
 use clap::Parser;
 use lpmsph::case::{read_case, Reference};
-use lpmsph_postprocess::study::{measure, observed_order, summary, summary_value, Measured};
+use lpmsph_postprocess::study::{measure_all, observed_order, summary, summary_value, Measured};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -416,7 +416,7 @@ fn run_all(a: &Args, case_name: &str, refs: &[Reference], out: &Path) -> Result<
                         row.cpu = num(&sm, "cpu_s");
                         row.particle_steps = num(&sm, "particle_steps_per_s");
                         row.bond_updates = num(&sm, "bond_updates_per_s");
-                        row.results = refs.iter().map(|r| measure(r, &dir, &dir)).collect();
+                        row.results = measure_all(&refs, &dir, &dir);
                         let mut line = format!("{name}: {} particles, {} steps, {:.2} s", row.particles, row.steps, row.wall);
                         for (r, m) in refs.iter().zip(&row.results) {
                             match m {
