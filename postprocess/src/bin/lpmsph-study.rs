@@ -174,6 +174,32 @@ fn series(refs: &[Reference], rows: &[Row], x: impl Fn(&Row) -> f64) -> Vec<(Str
     out
 }
 
+/// `x` in exponent notation with at most three significant digits and no
+/// trailing zeros: 1.25e-3, 5e-3, 1e2.
+fn short_e(x: f64) -> String {
+    let s = format!("{x:.2e}");
+    match s.split_once('e') {
+        Some((m, e)) if m.contains('.') => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+        _ => s,
+    }
+}
+
+/// The x ticks of a log axis: the powers of ten inside [x0, x1] where the
+/// range spans a decade, else the distinct x of the data (a study over a
+/// factor of 4 in Dp would otherwise show a single labelled tick).
+fn key_points(all: &[(f64, f64)], x0: f64, x1: f64) -> Vec<f64> {
+    let decades: Vec<f64> = ((x0.log10().ceil() as i32)..=(x1.log10().floor() as i32))
+        .map(|k| 10f64.powi(k))
+        .collect();
+    if decades.len() >= 2 {
+        return decades;
+    }
+    let mut xs: Vec<f64> = all.iter().map(|p| p.0).collect();
+    xs.sort_by(f64::total_cmp);
+    xs.dedup_by(|a, b| (*a / *b - 1.0).abs() < 1e-9);
+    xs
+}
+
 /// A log-log plot of |error| with one line per series and the tolerance bands.
 fn plot(path: &Path, title: &str, xlabel: &str, data: &[(String, Vec<(f64, f64)>)], bands: &[(String, f64)]) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
@@ -201,7 +227,7 @@ fn plot(path: &Path, title: &str, xlabel: &str, data: &[(String, Vec<(f64, f64)>
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(80)
-        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+        .build_cartesian_2d((x0..x1).log_scale().with_key_points(key_points(&all, x0, x1)), (y0..y1).log_scale())
         .map_err(|e| err(&e))?;
     chart
         .configure_mesh()
@@ -209,7 +235,7 @@ fn plot(path: &Path, title: &str, xlabel: &str, data: &[(String, Vec<(f64, f64)>
         .y_desc("|relative error|")
         .x_labels(6)
         .y_labels(12)
-        .x_label_formatter(&|x| format!("{x:.1e}"))
+        .x_label_formatter(&|x| short_e(*x))
         .y_label_formatter(&|y| format!("{y:.1e}"))
         .label_style(("sans-serif", 15))
         .draw()
@@ -544,5 +570,24 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
         Err(e) => lpmsph_postprocess::finish("lpmsph-study", Err(e)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{key_points, short_e};
+
+    #[test]
+    fn log_axis_ticks_are_decades_or_the_data() {
+        let data = [(5e-3, 0.15), (2.5e-3, 0.18), (1.25e-3, 0.19)];
+        // Less than two decades inside the axis: the data's Dp, each once.
+        assert_eq!(key_points(&data, 1.25e-3 / 1.3, 5e-3 * 1.3), vec![1.25e-3, 2.5e-3, 5e-3]);
+        assert_eq!(key_points(&[(1e-3, 1.0), (1e-3, 2.0)], 5e-4, 2e-3), vec![1e-3]);
+        // Two decades or more: the powers of ten.
+        assert_eq!(key_points(&[(13.0, 0.1), (860.0, 0.2)], 10.0, 1100.0), vec![10.0, 100.0, 1000.0]);
+        assert_eq!(short_e(1.25e-3), "1.25e-3");
+        assert_eq!(short_e(5e-3), "5e-3");
+        assert_eq!(short_e(100.0), "1e2");
+        assert_eq!(short_e(857.378), "8.57e2");
     }
 }
