@@ -16,6 +16,7 @@
         <vars>
             <var name="dp" value="1e-3" units_comment="m" comment="the test runs 2.5e-3" />
             <var name="tmax" value="0.4" units_comment="s" />
+            <var name="E" value="12e6" units_comment="Pa" comment="the replications use 7.8-12 MPa (GEOMETRY.md)" />
         </vars>
         <constantsdef>
             <gravity x="0" y="0" z="-9.81" units_comment="m/s^2" />
@@ -61,7 +62,7 @@
             </commands>
         </geometry>
         <materials>
-            <material name="rubber" E="12e6" nu="0.4" rho="1100" model="plane_strain" />
+            <material name="rubber" E="${E}" nu="0.4" rho="1100" model="plane_strain" />
         </materials>
         <solids>
             <solid mk="1" material="rubber" />
