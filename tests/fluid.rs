@@ -39,7 +39,7 @@ fn hydrostatic_tank_settles_to_rho_g_h() {
 /// to T = 3 (`xml_cases/dam_break/reference.csv`).
 ///
 /// The issue asks for 5 %; the computed front leads the experiment by
-/// 5-18 % after T = 0.8 at every resolution run (docs/VALIDATION.md: the
+/// 5-19 % after T = 0.8 at a/20, a/40 and a/80 (docs/VALIDATION.md: the
 /// experiment's column was not released instantly). So this asserts what
 /// holds and would catch a wrong gravity, EOS or viscosity: the front
 /// within 5 % at T = 0.41 (the gravity-driven start), never behind the
@@ -58,14 +58,9 @@ fn dam_break_surge_front_against_martin_and_moyce_at_dp_a_over_20() {
     let a = 0.1;
     let t_scale = (a / (2.0 * 9.81f64)).sqrt();
     let g = csv(&d.join("Gauges.csv"));
-    let reference: Vec<(f64, f64)> = std::fs::read_to_string(root().join("xml_cases/dam_break/reference.csv"))
-        .unwrap()
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with('T'))
-        .map(|l| {
-            let (t, z) = l.split_once(',').unwrap();
-            (t.parse().unwrap(), z.parse().unwrap())
-        })
+    let reference: Vec<(f64, f64)> = csv(&root().join("xml_cases/dam_break/reference.csv"))
+        .iter()
+        .map(|r| (r[0], r[1]))
         .collect();
     assert_eq!(reference.len(), 12, "the 12 points of the table");
     let front_at = |t: f64| -> f64 {
