@@ -188,9 +188,13 @@ fn separation_time(run_dir: &Path, case_dir: &Path, boundary: usize, point: [f64
         .map_err(|e| e.to_string())?
         .members
         .swap_remove(boundary);
-    let d2 = |i: usize| (p.pos[i][0] - point[0]).powi(2) + (p.pos[i][1] - point[1]).powi(2);
-    let target = (0..p.len())
-        .min_by(|&a, &b| d2(a).total_cmp(&d2(b)))
+    // The same particle a probe at `point` samples.
+    let near = lpmsph::case::Selection {
+        near: Some(point),
+        ..Default::default()
+    };
+    let target = *lpmsph::gen::select(p, &near)
+        .first()
         .ok_or_else(|| format!("{}: the case has no solid particle", case_dir.display()))?;
     let mut last = f64::NAN;
     for f in &run.snapshots {

@@ -254,6 +254,15 @@ pub(super) fn parse_validation(cx: &Ctx, el: Option<&Element>, cracks: &[Crack],
                 None => Err(cx.err(r, format!("the case has {} cracks: say which with crack=\"NAME\"", cracks.len()))),
             }
         };
+        // The <velocity> or <fixed> condition named by `boundary` (on a face
+        // where `on_face`); `why` ends the error that says it is not one.
+        let kinematic_boundary = |on_face: bool, why: &str| -> R<usize> {
+            let b = cx.req_str(r, "boundary")?;
+            boundaries
+                .iter()
+                .position(|x| x.name == b && x.kind.constrained() != [false, false] && (!on_face || x.selection.face.is_some()))
+                .ok_or_else(|| cx.err(r, format!("boundary '{b}' is not a <velocity> or <fixed> condition {why}")))
+        };
         let sigma_n = || -> R<bool> {
             match cx.attr(r, "estimator").map(str::trim) {
                 None | Some("sigma_1") => Ok(false),
@@ -299,34 +308,14 @@ pub(super) fn parse_validation(cx: &Ctx, el: Option<&Element>, cracks: &[Crack],
                 let mut a = value_attrs.clone();
                 a.push("boundary");
                 cx.check(r, &a, &[])?;
-                let b = cx.req_str(r, "boundary")?;
-                let boundary = boundaries
-                    .iter()
-                    .position(|x| x.name == b && x.kind.constrained() != [false, false] && x.selection.face.is_some())
-                    .ok_or_else(|| {
-                        cx.err(
-                            r,
-                            format!(
-                                "boundary '{b}' is not a <velocity> or <fixed> condition on a face (only those have a reaction stress)"
-                            ),
-                        )
-                    })?;
+                let boundary = kinematic_boundary(true, "on a face (only those have a reaction stress)")?;
                 (Quantity::ReactionStressAtFirstFracture { boundary }, false)
             }
             "separation_time" => {
                 let mut a = value_attrs.clone();
                 a.extend(["boundary", "x", "z"]);
                 cx.check(r, &a, &[])?;
-                let b = cx.req_str(r, "boundary")?;
-                let boundary = boundaries
-                    .iter()
-                    .position(|x| x.name == b && x.kind.constrained() != [false, false])
-                    .ok_or_else(|| {
-                        cx.err(
-                            r,
-                            format!("boundary '{b}' is not a <velocity> or <fixed> condition (the support a part separates from)"),
-                        )
-                    })?;
+                let boundary = kinematic_boundary(false, "(the support a part separates from)")?;
                 let point = [cx.req_f64(r, "x")?, cx.req_f64(r, "z")?];
                 (Quantity::SeparationTime { boundary, point }, false)
             }
