@@ -45,6 +45,15 @@ if [ -x "$bin/lpmsph-vtk" ]; then
     "$bin/lpmsph-vtk" "$out" --out "$out/vtk_sigma1" --vars Sigma1,Damage || fail "lpmsph-vtk failed"
 fi
 
+if grep -q '<validation>' "$out/case.xml"; then
+    step "lpmsph-validate: the case's <validation> references"
+    # Exit 2 means a reference is outside its tolerance (the table says
+    # which): reported, not a failure of the job; 1 is an error.
+    rc=0
+    "$bin/lpmsph-validate" "$out" || rc=$?
+    [ "$rc" -eq 0 ] || [ "$rc" -eq 2 ] || fail "lpmsph-validate failed"
+fi
+
 step "done"
 cat "$out/Run.summary"
 echo "ParaView: open $out/Part.pvd (particles as points; colour by Sigma1, Damage or Displacement)"

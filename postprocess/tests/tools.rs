@@ -127,6 +127,7 @@ fn tool(name: &str) -> PathBuf {
         "lpmsph-vtk" => env!("CARGO_BIN_EXE_lpmsph-vtk"),
         "lpmsph-sif" => env!("CARGO_BIN_EXE_lpmsph-sif"),
         "lpmsph-plot" => env!("CARGO_BIN_EXE_lpmsph-plot"),
+        "lpmsph-validate" => env!("CARGO_BIN_EXE_lpmsph-validate"),
         _ => unreachable!("no tool {name}"),
     })
 }
@@ -536,10 +537,19 @@ fn two_groups_probe_mk_and_vtk_onlymk_subset() {
     check_export(&both, &snaps.iter().collect::<Vec<_>>(), &p, &all, &["Mk"]);
 }
 
+/// Case A (RB) at Dp = 0.1 mm, made once per test process.
+fn case_a_rb() -> &'static Path {
+    static RUN: OnceLock<PathBuf> = OnceLock::new();
+    RUN.get_or_init(|| {
+        let d = scratch("case_a_rb_1e-4");
+        pipeline(&workspace().join("xml_cases/A_edge_crack_sif/CaseA_RB_Def.xml"), &d, &["dp=1e-4"]);
+        d
+    })
+}
+
 #[test]
 fn sif_of_case_a_rb_at_dp_0_1_mm() {
-    let d = scratch("case_a_rb_1e-4");
-    pipeline(&workspace().join("xml_cases/A_edge_crack_sif/CaseA_RB_Def.xml"), &d, &["dp=1e-4"]);
+    let d = case_a_rb();
     let stdout = run_ok(&tool("lpmsph-sif"), &[d.to_str().unwrap()]);
     println!("{stdout}");
     let csv = std::fs::read_to_string(d.join("SIF.csv")).expect("SIF.csv written");
@@ -561,6 +571,66 @@ fn sif_of_case_a_rb_at_dp_0_1_mm() {
     );
     close(k, k_ref, 0.03, "K_I");
     assert!(stdout.contains("crack edge: K_I ="), "{stdout}");
+}
+
+/// `lpmsph-validate` on case A at Dp = 0.1 mm: a line per reference of the
+/// case's `<validation>`, `Validation.csv` with the K_I that `lpmsph-sif`
+/// computes (within 3 % of 0.766 MPa sqrt(m)), and an exit status that
+/// follows the tolerance: the same run measured against a copy of its case
+/// with the K_I tolerance tightened to 1e-6 exits 2 (FAIL), widened to 0.5
+/// exits 0. A directory without `Run.summary` is an error (exit 1, one line).
+#[test]
+fn validate_measures_a_run_against_its_references() {
+    let d = case_a_rb();
+    let sif_csv = scratch("validate_sif").join("SIF.csv");
+    run_ok(
+        &tool("lpmsph-sif"),
+        &[d.to_str().unwrap(), "--last", "--out", sif_csv.to_str().unwrap()],
+    );
+    let sif = std::fs::read_to_string(&sif_csv).unwrap();
+    let k_sif: f64 = sif.lines().nth(1).unwrap().split(',').nth(7).unwrap().parse().unwrap();
+    close(k_sif, 0.766e6, 0.03, "K_I");
+    let xml = std::fs::read_to_string(d.join("case.xml")).unwrap();
+    assert!(xml.contains("tolerance=\"0.02\""), "case A's K_I reference has a 2 % tolerance");
+    for (name, tolerance, code, word) in [("tight", "1e-6", 2, "FAIL"), ("wide", "0.5", 0, "pass")] {
+        let c = scratch(&format!("validate_{name}"));
+        std::fs::write(
+            c.join("case.xml"),
+            xml.replace("tolerance=\"0.02\"", &format!("tolerance=\"{tolerance}\"")),
+        )
+        .unwrap();
+        std::fs::copy(d.join("particles.lpm"), c.join("particles.lpm")).unwrap();
+        let out = c.join("Validation.csv");
+        let o = run(
+            &tool("lpmsph-validate"),
+            &[d.to_str().unwrap(), "--case", c.to_str().unwrap(), "--out", out.to_str().unwrap()],
+        );
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        println!("{stdout}");
+        assert_eq!(
+            o.status.code(),
+            Some(code),
+            "{name}: {stdout} {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let line = stdout.lines().find(|l| l.starts_with("K_I  ")).expect("a line for K_I");
+        assert!(line.contains(word), "{line}");
+        let csv = std::fs::read_to_string(&out).unwrap();
+        let mut rows = csv.lines();
+        assert_eq!(
+            rows.next(),
+            Some("reference,quantity,measured,target,error [-],worst_at,samples,tolerance [-],result,source")
+        );
+        let row: Vec<&str> = rows.next().unwrap().split(',').collect();
+        assert_eq!((row[0], row[1], row[8]), ("K_I", "sif", word));
+        assert_eq!(row[7].parse::<f64>().unwrap(), tolerance.parse::<f64>().unwrap());
+        let k: f64 = row[2].parse().unwrap();
+        close(k, k_sif, 2e-6, "K_I of lpmsph-validate against lpmsph-sif");
+        assert_eq!(rows.count(), 1, "one more reference: K_I from sigma_n");
+        // A case directory that no run has completed in.
+        let err = one_line_error("lpmsph-validate", &[c.to_str().unwrap()]);
+        assert!(err.contains("Run.summary"), "{err}");
+    }
 }
 
 /// Case D at Dp = 0.25 mm through lpmsph-cracktip: initiation, tip speed and

@@ -60,6 +60,7 @@ fn run(args: &Args) -> Result<(), String> {
         "Run.csv",
         "Part.pvd",
         "SIF.csv",
+        "Validation.csv",
         "Probes.csv",
         "Walls.vtu",
         "Fluid.vtu",

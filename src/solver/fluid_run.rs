@@ -386,7 +386,10 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
         std::fs::remove_dir_all(&vtk_dir).map_err(err)?;
     }
     std::fs::create_dir_all(&vtk_dir).map_err(err)?;
-    let _ = std::fs::remove_file(out.join("Run.summary"));
+    // A measurement of an earlier run would look like one of this run.
+    for stale in ["Run.summary", "Validation.csv"] {
+        let _ = std::fs::remove_file(out.join(stale));
+    }
     log_fluid(case, f, all, &r);
     log::info!("stages: {}; backend: {describe}", crate::stages::StagePlan::for_case(case));
     let mut outputs = FluidOutputs::new(case, f, all, out)?;

@@ -57,7 +57,7 @@ impl RunWriter {
         for old in std::fs::read_dir(dir)?.flatten() {
             let name = old.file_name().to_string_lossy().into_owned();
             if name.starts_with("Probe_") && name.ends_with(".csv")
-                || ["Run.summary", "Reactions.csv", "Fracture.csv"].contains(&name.as_str())
+                || ["Run.summary", "Reactions.csv", "Fracture.csv", "Validation.csv"].contains(&name.as_str())
             {
                 std::fs::remove_file(old.path())?;
             }
