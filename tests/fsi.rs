@@ -129,38 +129,34 @@ fn elastic_gate_opens_like_antocis_experiment() {
     assert!((0.10..=0.20).contains(&t_peak), "peak time {t_peak}");
 }
 
-/// First snapshot time at which the plate is cut through at mid-span: every
-/// lattice row above the initial crack tip `z_tip` holds a failed particle
-/// (damage 1) within 2 Dp of x = 0.05 m; None if it never is.
-fn complete_failure_time(dir: &Path, z_tip: f64) -> Option<f64> {
+/// First snapshot time at which the plate has failed completely: the
+/// particle nearest to (0.02, -0.002) m, in the left half, has no path of
+/// intact bonds left to the right clamp (the rule of the case's
+/// `separation_time` reference); None if that never happens.
+fn complete_failure_time(dir: &Path) -> Option<f64> {
+    let case = lpmsph::case::read_case(&dir.join("case.xml"), &[]).unwrap();
     let p = lpmsph::io::particle_file::read(&dir.join("particles.lpm")).unwrap().solid;
-    let dp = p.dp;
-    let rows: Vec<f64> = {
-        let mut z: Vec<f64> = p.pos.iter().map(|q| q[1]).filter(|&z| z > z_tip).collect();
-        z.sort_by(f64::total_cmp);
-        z.dedup_by(|a, b| (*a - *b).abs() < 0.1 * dp);
-        z
+    let k = case.boundaries.iter().position(|b| b.name == "clamp_right").expect("clamp_right");
+    let support = lpmsph::solver::boundary::BoundarySetup::new(&case, &p)
+        .unwrap()
+        .members
+        .swap_remove(k);
+    let near = lpmsph::case::Selection {
+        near: Some([0.02, -0.002]),
+        ..Default::default()
     };
-    for f in lpmsph::io::snapshot::list(dir) {
-        let s = lpmsph::io::snapshot::read(&f).unwrap();
-        let cut = rows.iter().all(|&z| {
-            (0..p.len()).any(|i| {
-                (p.pos[i][1] - z).abs() < 0.1 * dp
-                    && (p.pos[i][0] - 0.05).abs() < 2.0 * dp
-                    && lpmsph::model::particles::damage_of(p.initial[i], s.fields.intact[i]) >= 0.999
-            })
-        });
-        if cut {
-            return Some(s.time);
-        }
-    }
-    None
+    let left = lpmsph::gen::select(&p, &near)[0];
+    lpmsph::io::snapshot::list(dir).iter().find_map(|f| {
+        let s = lpmsph::io::snapshot::read(f).unwrap();
+        (!lpmsph::model::particles::reachable(&p.nbr, &s.fields.intact, &support)[left]).then_some(s.time)
+    })
 }
 
 /// Case F with the crack at Dp = 1 mm (the plate four particles thick, the
 /// 1.8 mm crack on the lattice as 2 mm; c0 = 60 m/s): the crack-front K_I
-/// reaches K_IC and the plate is cut through between 20 and 35 ms (paper
-/// 27 ms at Dp = 0.125 mm, SPH-PD 30 ms).
+/// reaches K_IC and the plate fails completely (its left half cut off from
+/// the right clamp) between 20 and 35 ms (paper 27 ms at Dp = 0.125 mm,
+/// SPH-PD 30 ms).
 #[test]
 fn rahimi_cracked_plate_fails_completely_between_20_and_35_ms() {
     let d = pipeline(
@@ -175,14 +171,14 @@ fn rahimi_cracked_plate_fails_completely_between_20_and_35_ms() {
         .unwrap()
         .parse()
         .unwrap();
-    let t = complete_failure_time(&d, -0.002);
+    let t = complete_failure_time(&d);
     println!(
-        "Rahimi plate (cracked, Dp = 1 mm): first failure {:.2} ms, cut through at {:?} ms; {}",
+        "Rahimi plate (cracked, Dp = 1 mm): first failure {:.2} ms, failed completely (left half cut off from the right clamp) at {:?} ms; {}",
         first * 1e3,
         t.map(|t| t * 1e3),
         summary_value(&d, "wall_s")
     );
-    let t = t.expect("the plate is cut through by 35 ms");
+    let t = t.expect("the plate fails completely by 35 ms");
     assert!((0.020..=0.035).contains(&t), "complete failure at {t} s");
     assert!(first <= t, "first failure {first} after the cut {t}");
 }

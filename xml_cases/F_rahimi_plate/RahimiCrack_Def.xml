@@ -30,6 +30,7 @@
             <var name="dp" value="0.25e-3" units_comment="m" comment="paper: 0.25e-3 and 0.125e-3" />
             <var name="c0" value="60" units_comment="m/s" comment="paper and Rahimi: 60" />
             <var name="tmax" value="0.04" units_comment="s" />
+            <var name="tout" value="1e-3" units_comment="s" comment="snapshot interval: the resolution of the complete-failure time" />
         </vars>
         <constantsdef>
             <gravity x="0" y="0" z="-9.81" units_comment="m/s^2" />
@@ -117,11 +118,12 @@
             <parameter key="RhopOutMax" value="1300" />
             <parameter key="PartsOutMax" value="1" comment="the water drains through the broken plate" />
             <parameter key="TimeMax" value="${tmax}" units_comment="s" />
-            <parameter key="TimeOut" value="1e-3" units_comment="s" />
+            <parameter key="TimeOut" value="${tout}" units_comment="s" />
             <parameter key="DtSafety" value="0.8" />
         </parameters>
     </execution>
     <validation>
-        <reference name="first failure" quantity="first_fracture_time" value="0.027" tolerance="0.3" source="paper: complete failure at about 27 ms (SPH-PD 30 ms); issue: 20-35 ms" />
+        <reference name="complete failure" quantity="separation_time" boundary="clamp_right" x="0.02" z="-0.002" value="0.027" tolerance="0.3" source="paper 3.4.2.2: complete failure at about 27 ms (SPH-PD 30 ms); issue: 20-35 ms. The left half has no path of intact bonds left to the right clamp; resolution TimeOut" />
+        <reference name="first failure" quantity="first_fracture_time" value="0.027" source="the crack-front particle's K_I reaches K_IC; reported beside the paper's complete failure (no tolerance: the paper gives no initiation time)" />
     </validation>
 </case>
