@@ -1,10 +1,11 @@
-//! Fracture mechanics read off the lattice: crack-front particles and the
-//! mode-I stress intensity factor K_I = c sigma_1 sqrt(pi Dp) (paper Eq. 5, 6).
+//! Fracture mechanics read off the lattice: crack-front particles, the
+//! mode-I stress intensity factor K_I = c sigma_1 sqrt(pi Dp) (paper Eq. 5, 6),
+//! and whether a part has broken off its support.
 
 use crate::backend::SolidFields;
 use crate::case::Case;
 use crate::gen::{crack::crack_front_particles, snapped_crack, SnappedCrack};
-use crate::model::particles::SolidParticles;
+use crate::model::particles::{reachable, SolidParticles};
 
 /// A crack with its front particles.
 #[derive(Clone, Debug)]
@@ -78,6 +79,41 @@ pub fn senb_sif(p: f64, b: f64, w: f64, a: f64) -> f64 {
     4.0 * p / b
         * (std::f64::consts::PI / w).sqrt()
         * (1.6 * r.powf(0.5) - 2.6 * r.powf(1.5) + 12.3 * r.powf(2.5) - 21.2 * r.powf(3.5) + 21.8 * r.powf(4.5))
+}
+
+/// A part and the support it may break off from: the particle nearest to a
+/// point (the one a probe there samples) and the particles of one of the
+/// case's boundary conditions. The rule of the `separation_time` reference.
+pub struct Separation {
+    support: Vec<usize>,
+    /// The followed particle.
+    pub particle: usize,
+}
+
+impl Separation {
+    /// The particle nearest to `point` and the members of
+    /// `case.boundaries[boundary]`; an error when the boundary conditions do
+    /// not resolve or the case has no solid particle.
+    pub fn new(case: &Case, p: &SolidParticles, boundary: usize, point: [f64; 2]) -> Result<Self, String> {
+        let support = crate::solver::boundary::BoundarySetup::new(case, p)
+            .map_err(|e| e.to_string())?
+            .members
+            .swap_remove(boundary);
+        let near = crate::case::Selection {
+            near: Some(point),
+            ..Default::default()
+        };
+        let particle = *crate::gen::select(p, &near)
+            .first()
+            .ok_or_else(|| "the case has no solid particle".to_string())?;
+        Ok(Self { support, particle })
+    }
+
+    /// True when, with the intact-bond masks `intact` (of a snapshot), the
+    /// followed particle has no path of intact bonds left to the support.
+    pub fn separated(&self, p: &SolidParticles, intact: &[u32]) -> bool {
+        !reachable(&p.nbr, intact, &self.support)[self.particle]
+    }
 }
 
 #[cfg(test)]

@@ -129,26 +129,24 @@ fn elastic_gate_opens_like_antocis_experiment() {
     assert!((0.10..=0.20).contains(&t_peak), "peak time {t_peak}");
 }
 
-/// First snapshot time at which the plate has failed completely: the
-/// particle nearest to (0.02, -0.002) m, in the left half, has no path of
-/// intact bonds left to the right clamp (the rule of the case's
-/// `separation_time` reference); None if that never happens.
+/// First snapshot time at which the plate has failed completely, by the
+/// case's own `separation_time` reference (its left half cut off from the
+/// right clamp); None if that never happens.
 fn complete_failure_time(dir: &Path) -> Option<f64> {
     let case = lpmsph::case::read_case(&dir.join("case.xml"), &[]).unwrap();
     let p = lpmsph::io::particle_file::read(&dir.join("particles.lpm")).unwrap().solid;
-    let k = case.boundaries.iter().position(|b| b.name == "clamp_right").expect("clamp_right");
-    let support = lpmsph::solver::boundary::BoundarySetup::new(&case, &p)
-        .unwrap()
-        .members
-        .swap_remove(k);
-    let near = lpmsph::case::Selection {
-        near: Some([0.02, -0.002]),
-        ..Default::default()
-    };
-    let left = lpmsph::gen::select(&p, &near)[0];
+    let (boundary, point) = case
+        .references
+        .iter()
+        .find_map(|r| match r.quantity {
+            lpmsph::case::Quantity::SeparationTime { boundary, point } => Some((boundary, point)),
+            _ => None,
+        })
+        .expect("a separation_time reference");
+    let sep = lpmsph::fracture::Separation::new(&case, &p, boundary, point).unwrap();
     lpmsph::io::snapshot::list(dir).iter().find_map(|f| {
         let s = lpmsph::io::snapshot::read(f).unwrap();
-        (!lpmsph::model::particles::reachable(&p.nbr, &s.fields.intact, &support)[left]).then_some(s.time)
+        sep.separated(&p, &s.fields.intact).then_some(s.time)
     })
 }
 

@@ -21,6 +21,14 @@ pub struct Measured {
     pub worst_at: Option<(f64, usize)>,
 }
 
+impl Measured {
+    /// Whether the error is inside a reference's acceptance band (None
+    /// when the reference states no tolerance).
+    pub fn within(&self, tolerance: Option<f64>) -> Option<bool> {
+        tolerance.map(|t| self.error.abs() <= t)
+    }
+}
+
 /// Key-value lines of a `Run.summary`.
 pub fn summary(dir: &Path) -> Result<Vec<(String, String)>, String> {
     let path = dir.join("Run.summary");
@@ -184,29 +192,18 @@ fn reaction_stress_at(run_dir: &Path, case_dir: &Path, boundary: usize, t: f64) 
 fn separation_time(run_dir: &Path, case_dir: &Path, boundary: usize, point: [f64; 2]) -> Result<f64, String> {
     let run = load_run(run_dir, case_dir)?;
     let p = &run.particles;
-    let support = lpmsph::solver::boundary::BoundarySetup::new(&run.case, p)
-        .map_err(|e| e.to_string())?
-        .members
-        .swap_remove(boundary);
-    // The same particle a probe at `point` samples.
-    let near = lpmsph::case::Selection {
-        near: Some(point),
-        ..Default::default()
-    };
-    let target = *lpmsph::gen::select(p, &near)
-        .first()
-        .ok_or_else(|| format!("{}: the case has no solid particle", case_dir.display()))?;
+    let sep = lpmsph::fracture::Separation::new(&run.case, p, boundary, point).map_err(|e| format!("{}: {e}", case_dir.display()))?;
     let mut last = f64::NAN;
     for f in &run.snapshots {
         let s = read_snapshot(&run, f)?;
-        if !lpmsph::model::particles::reachable(&p.nbr, &s.fields.intact, &support)[target] {
+        if sep.separated(p, &s.fields.intact) {
             return Ok(s.time);
         }
         last = s.time;
     }
     Err(format!(
         "the particle at ({:e}, {:e}) m is still bonded to '{}' in the last snapshot (t = {last:e} s)",
-        p.pos[target][0], p.pos[target][1], run.case.boundaries[boundary].name
+        p.pos[sep.particle][0], p.pos[sep.particle][1], run.case.boundaries[boundary].name
     ))
 }
 

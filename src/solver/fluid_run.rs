@@ -386,8 +386,7 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
         std::fs::remove_dir_all(&vtk_dir).map_err(err)?;
     }
     std::fs::create_dir_all(&vtk_dir).map_err(err)?;
-    // A measurement of an earlier run would look like one of this run.
-    for stale in ["Run.summary", "Validation.csv"] {
+    for stale in super::outputs::COMPLETION_FILES {
         let _ = std::fs::remove_file(out.join(stale));
     }
     log_fluid(case, f, all, &r);

@@ -11,6 +11,12 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+/// Files that say a run finished or how it measured (`Run.summary`, written
+/// last by the solver; `Validation.csv`, by lpmsph-validate): every run
+/// deletes them from its output directory first, so that an earlier run's
+/// never passes for its own.
+pub const COMPLETION_FILES: [&str; 2] = ["Run.summary", "Validation.csv"];
+
 /// The VTK fields of a snapshot (names as in ParaView).
 pub fn vtk_fields(p: &SolidParticles, f: &SolidFields) -> Vec<Field> {
     let n = p.len();
@@ -57,7 +63,8 @@ impl RunWriter {
         for old in std::fs::read_dir(dir)?.flatten() {
             let name = old.file_name().to_string_lossy().into_owned();
             if name.starts_with("Probe_") && name.ends_with(".csv")
-                || ["Run.summary", "Reactions.csv", "Fracture.csv", "Validation.csv"].contains(&name.as_str())
+                || COMPLETION_FILES.contains(&name.as_str())
+                || ["Reactions.csv", "Fracture.csv"].contains(&name.as_str())
             {
                 std::fs::remove_file(old.path())?;
             }

@@ -126,9 +126,10 @@ fn csv_text(case: &str, refs: &[Reference], rows: &[Row]) -> String {
                 (Some(e), _) => format!(",,,,,,{tol},run failed: {}", e.replace(',', ";")),
                 (None, Some(Ok(m))) => {
                     let (at, n) = m.worst_at.map(|(x, n)| (format!("{x:.6e}"), n.to_string())).unwrap_or_default();
-                    let pass = match re.tolerance {
-                        Some(t) => if m.error.abs() <= t { "yes" } else { "no" }.to_string(),
-                        None => String::new(),
+                    let pass = match m.within(re.tolerance) {
+                        Some(true) => "yes",
+                        Some(false) => "no",
+                        None => "",
                     };
                     format!(",{:.6e},{:.6e},{:+.6e},{at},{n},{tol},{pass}", m.value, m.target, m.error)
                 }

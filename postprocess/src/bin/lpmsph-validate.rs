@@ -37,11 +37,11 @@ struct Args {
 
 /// The verdict on one reference.
 fn verdict(r: &Reference, m: &Result<Measured, String>) -> (&'static str, bool) {
-    match (m, r.tolerance) {
-        (Err(_), _) => ("not measured", false),
-        (Ok(m), Some(t)) if m.error.abs() <= t => ("pass", true),
-        (Ok(_), Some(_)) => ("FAIL", false),
-        (Ok(_), None) => ("(no tolerance)", true),
+    match m.as_ref().map(|m| m.within(r.tolerance)) {
+        Err(_) => ("not measured", false),
+        Ok(Some(true)) => ("pass", true),
+        Ok(Some(false)) => ("FAIL", false),
+        Ok(None) => ("(no tolerance)", true),
     }
 }
 
