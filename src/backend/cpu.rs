@@ -2,7 +2,7 @@
 //! in f32 or f64. Gather formulation (each particle sums over its own slots),
 //! so no atomics are needed and the result does not depend on the thread count.
 
-use super::{Damping, Energies, ForceInput, ForceReductions, Health, IntegrateInput, RawState, SolidBackend, SolidFields};
+use super::{Damping, Energies, ForceInput, ForceReductions, Health, IntegrateInput, RawState, SolidBackend, SolidCheckpoint, SolidFields};
 use crate::case::Case;
 use crate::model::lattice::{opposite, NO_NEIGHBOUR, SLOTS, SLOT_LAYER};
 use crate::model::particles::SolidParticles;
@@ -580,6 +580,33 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
             ts: f(&self.ts),
             intact: self.intact.clone(),
         }
+    }
+
+    fn checkpoint(&mut self) -> SolidCheckpoint {
+        let f = |a: &Vec<[R; 2]>| a.iter().map(|x| [x[0].to_f64(), x[1].to_f64()]).collect();
+        SolidCheckpoint {
+            u: f(&self.u),
+            u_comp: f(&self.u_comp),
+            v: f(&self.v),
+            acc: f(&self.acc),
+            intact: self.intact.clone(),
+            adaptive_damping: self.adaptive_damping,
+        }
+    }
+
+    fn restore(&mut self, c: &SolidCheckpoint) -> Result<(), String> {
+        let n = self.len();
+        if [c.u.len(), c.u_comp.len(), c.v.len(), c.acc.len(), c.intact.len()] != [n; 5] {
+            return Err(format!("the checkpoint holds {} particles, the case {n}", c.u.len()));
+        }
+        let f = |a: &[[f64; 2]]| a.iter().map(|x| r2(*x)).collect();
+        self.u = f(&c.u);
+        self.u_comp = f(&c.u_comp);
+        self.v = f(&c.v);
+        self.acc = f(&c.acc);
+        self.intact.clone_from(&c.intact);
+        self.adaptive_damping = c.adaptive_damping;
+        Ok(())
     }
 
     fn fracture(&mut self) {

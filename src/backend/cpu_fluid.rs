@@ -243,6 +243,28 @@ impl CpuFluid {
         self.set.sph.eos.pressure(self.rho[i])
     }
 
+    /// Puts back a state and its counters (time, steps, last dt) for a
+    /// restart; `Err` when the particle count differs.
+    pub fn restore(&mut self, state: &crate::backend::fluid::FluidState, counters: (f64, u64, f64)) -> Result<(), String> {
+        let n = self.len();
+        if [state.pos.len(), state.vel.len(), state.rho.len(), state.excluded.len()] != [n; 4] {
+            return Err(format!(
+                "the checkpoint holds {} fluid-side particles, the case {n}",
+                state.pos.len()
+            ));
+        }
+        self.pos.clone_from(&state.pos);
+        self.vel.clone_from(&state.vel);
+        self.rho.clone_from(&state.rho);
+        self.excluded.clone_from(&state.excluded);
+        self.excluded_by = [0; 3];
+        for e in state.excluded.iter().flatten() {
+            self.excluded_by[e.0 as usize] += 1;
+        }
+        (self.time, self.steps, self.last_dt) = counters;
+        Ok(())
+    }
+
     /// False once particle `i` is excluded.
     pub fn is_active(&self, i: usize) -> bool {
         self.excluded[i].is_none()

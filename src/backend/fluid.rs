@@ -96,6 +96,10 @@ pub trait FluidBackend {
     /// The fluid as a CPU fluid, for gauges and snapshots (a GPU reads its
     /// state back).
     fn view(&mut self) -> FluidView<'_>;
+    /// Puts back a state read by [`Self::state`] with its counters (time,
+    /// steps, last dt): the symplectic step starts from positions,
+    /// velocities and densities alone, so this is all a restart needs.
+    fn restore(&mut self, state: &FluidState, counters: (f64, u64, f64)) -> Result<(), String>;
 }
 
 impl FluidBackend for CpuFluid {
@@ -136,6 +140,9 @@ impl FluidBackend for CpuFluid {
     }
     fn view(&mut self) -> FluidView<'_> {
         FluidView::Borrowed(self)
+    }
+    fn restore(&mut self, state: &FluidState, counters: (f64, u64, f64)) -> Result<(), String> {
+        CpuFluid::restore(self, state, counters)
     }
 }
 
@@ -180,6 +187,9 @@ impl FluidBackend for GpuFluid {
             &st,
             counters,
         )))
+    }
+    fn restore(&mut self, state: &FluidState, counters: (f64, u64, f64)) -> Result<(), String> {
+        GpuFluid::restore(self, state, counters)
     }
 }
 

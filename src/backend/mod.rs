@@ -93,6 +93,27 @@ pub struct RawState {
     pub intact: Vec<u32>,
 }
 
+/// What a restart needs of the solid, in f64 whatever the run precision
+/// (float32 values convert to f64 and back exactly): the state right after
+/// an output, when the velocity is at the integer time.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SolidCheckpoint {
+    /// Displacement.
+    pub u: Vec<[f64; 2]>,
+    /// Compensation of the displacement sums (the low-order part of u that
+    /// the last additions rounded away; see the integrate stage).
+    pub u_comp: Vec<[f64; 2]>,
+    /// Velocity.
+    pub v: Vec<[f64; 2]>,
+    /// Acceleration of the last force stage (its failures already broke
+    /// their bonds, so it cannot be recomputed from u).
+    pub acc: Vec<[f64; 2]>,
+    /// Intact-bond masks.
+    pub intact: Vec<u32>,
+    /// Coefficient of adaptive dynamic relaxation, once it started \[1/s\].
+    pub adaptive_damping: Option<f64>,
+}
+
 /// Per-step inputs of the integrate stage.
 #[derive(Clone, Debug, Default)]
 pub struct IntegrateInput {
@@ -169,6 +190,11 @@ pub trait SolidBackend {
     fn set_state(&mut self, u: &[[f64; 2]], v: &[[f64; 2]]);
     /// The raw state, for checks.
     fn raw_state(&mut self) -> RawState;
+    /// The state a restart needs (see [`SolidCheckpoint`]).
+    fn checkpoint(&mut self) -> SolidCheckpoint;
+    /// Puts back the state of [`Self::checkpoint`]; `Err` when its particle
+    /// count is not this backend's.
+    fn restore(&mut self, c: &SolidCheckpoint) -> Result<(), String>;
     /// Displacement and velocity of every particle, in f64 (the coupling
     /// reads the solid's motion for the fluid's dummy particles).
     fn motion(&mut self) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {

@@ -1,5 +1,6 @@
 //! `lpmsph-solver OUTDIR`: runs a case prepared by gencase and writes
-//! snapshots, VTK, Run.csv and probe CSVs.
+//! snapshots, VTK, Run.csv and probe CSVs; `--restart` continues a run from
+//! the restart file of its latest output.
 
 use clap::Parser;
 use lpmsph::model::real::Precision;
@@ -30,6 +31,15 @@ struct Args {
     /// No progress bar, warnings and errors only.
     #[arg(long)]
     quiet: bool,
+    /// Continue the run in the output directory from its Restart.bin (the
+    /// state at its latest output) instead of starting afresh: for runs
+    /// stopped by a batch system's time limit, a crash, or --time-max.
+    #[arg(long)]
+    restart: bool,
+    /// Simulate up to this time [s] instead of the case's TimeMax (a later
+    /// one extends a finished run with --restart).
+    #[arg(long, value_name = "SECONDS")]
+    time_max: Option<f64>,
 }
 
 fn main() -> ExitCode {
@@ -45,6 +55,8 @@ fn main() -> ExitCode {
         threads: args.threads,
         quiet: args.quiet,
         backend: BackendChoice::parse(&args.backend).expect("clap checked the value"),
+        restart: args.restart,
+        time_max: args.time_max,
     };
     match run_case(&opts) {
         Ok(s) => {

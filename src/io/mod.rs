@@ -1,8 +1,10 @@
 //! Files: the particle file written by `gencase`, binary snapshots, VTK
-//! (.vtu + .pvd) and CSV. Formats are documented in `docs/file-formats.md`.
+//! (.vtu + .pvd), CSV and restart files. Formats are documented in
+//! `docs/file-formats.md`.
 
 pub mod binary;
 pub mod particle_file;
+pub mod restart;
 pub mod snapshot;
 pub mod vtk;
 

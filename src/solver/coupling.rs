@@ -32,6 +32,7 @@ use crate::backend::cpu_fluid::CpuFluid;
 use crate::backend::fluid::CoupledFluid;
 use crate::backend::SolidBackend;
 use crate::case::{Case, FluidSetup};
+use crate::io::restart::{FluidLoop, Restart};
 use crate::model::walls::CaseParticles;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -69,29 +70,46 @@ pub struct Coupling<F: CoupledFluid = CpuFluid> {
     pub syncs: u64,
     /// Largest number of solid steps per synchronisation.
     pub max_substeps: u64,
+    /// Fluid steps before this invocation (a restart's).
+    steps0: u64,
 }
 
 impl Coupling<CpuFluid> {
     /// Builds the fluid of a coupled case on the CPU and prepares
     /// `RunFluid.csv`, `Gauges.csv`, `PartFluid.pvd` and `Fsi.csv` under `out`
     /// (`vtk/` must exist). The solid's step is set by [`Self::set_solid_dt`].
-    pub fn new(case: &Case, f: &FluidSetup, all: &CaseParticles, out: &Path) -> Result<Self, String> {
-        Self::with_fluid(case, f, all, out, Ok)
+    pub fn new(case: &Case, f: &FluidSetup, all: &CaseParticles, out: &Path, resume: Option<&Restart>) -> Result<Self, String> {
+        Self::with_fluid(case, f, all, out, resume, Ok)
     }
 }
 
 impl<F: CoupledFluid> Coupling<F> {
     /// As [`Coupling::new`], the fluid being `make` of the CPU fluid built
-    /// from the case (e.g. a `GpuFluid` uploaded from it).
+    /// from the case (e.g. a `GpuFluid` uploaded from it). With `resume`,
+    /// the fluid, the schedules and the outputs continue a restart file.
     pub fn with_fluid(
         case: &Case,
         f: &FluidSetup,
         all: &CaseParticles,
         out: &Path,
+        resume: Option<&Restart>,
         make: impl FnOnce(CpuFluid) -> Result<F, String>,
     ) -> Result<Self, String> {
         let r = resolve(case, f, all)?;
-        let fluid = make(build(case, f, all, &r))?;
+        let mut fluid = make(build(case, f, all, &r))?;
+        let state = match resume {
+            Some(rs) => {
+                let fl = rs.fluid.as_ref().ok_or_else(|| {
+                    format!(
+                        "{}: the restart file holds no fluid, the case has one",
+                        out.join(crate::io::restart::FILE_NAME).display()
+                    )
+                })?;
+                fluid.restore(&fl.state, fl.counters)?;
+                Some((fl, rs.files.as_slice()))
+            }
+            None => None,
+        };
         log_fluid(case, f, all, &r);
         let p = &all.solid;
         let thickness: Vec<f64> = p.material.iter().map(|&m| case.materials[m as usize].thickness).collect();
@@ -102,16 +120,20 @@ impl<F: CoupledFluid> Coupling<F> {
         mks.dedup();
         let bodies: Vec<(u32, Vec<usize>)> = mks.iter().map(|&m| (m, (0..p.len()).filter(|&i| p.mk[i] == m).collect())).collect();
         let err = |e: std::io::Error| format!("{}: {e}", out.display());
-        let mut fsi_csv = BufWriter::new(File::create(out.join("Fsi.csv")).map_err(err)?);
+        let (mut fsi_csv, fresh) = super::outputs::open_csv(out, "Fsi.csv", state.map(|s| s.1))?;
         let mut head = String::from(
             "time [s],fluid_steps,fluid_px [kg/s],fluid_pz [kg/s],solid_px [kg/s],solid_pz [kg/s],total_px [kg/s],total_pz [kg/s],fluid_kinetic [J/m]",
         );
         for (m, _) in &bodies {
             head.push_str(&format!(",mk{m} Fx [N/m],mk{m} Fz [N/m]"));
         }
-        writeln!(fsi_csv, "{head}").map_err(err)?;
+        if fresh {
+            writeln!(fsi_csv, "{head}").map_err(err)?;
+        }
+        let [next_sync, syncs, max_substeps] = state.map(|s| s.0.coupling).unwrap_or([0; 3]);
         Ok(Self {
-            outputs: FluidOutputs::new(case, f, all, out)?,
+            outputs: FluidOutputs::new(case, f, all, out, state)?,
+            steps0: fluid.steps(),
             fluid,
             resolved: r,
             x0: p.pos.clone(),
@@ -119,17 +141,41 @@ impl<F: CoupledFluid> Coupling<F> {
             mass,
             dt: 0.0,
             cfl: f.constants.cfl,
-            next_sync: 0,
-            forces: vec![[0.0; 2]; p.len()],
+            next_sync,
+            forces: state
+                .map(|s| s.0.forces.clone())
+                .filter(|f| f.len() == p.len())
+                .unwrap_or_else(|| vec![[0.0; 2]; p.len()]),
             bodies,
             fsi_csv,
             row_interval: f.gauges.as_ref().map(|g| g.interval).unwrap_or(0.0),
-            next_row: 0.0,
+            next_row: state.map(|s| s.0.next_row).unwrap_or(0.0),
             out: out.to_path_buf(),
             parts_out_max: f.options.parts_out_max,
-            syncs: 0,
-            max_substeps: 0,
+            syncs,
+            max_substeps,
         })
+    }
+
+    /// The fluid's part of a restart file, taken right after an output
+    /// (the fluid is then at the solid's time and owes it no impulse).
+    pub fn checkpoint(&mut self) -> FluidLoop {
+        let state = self.fluid.state();
+        FluidLoop {
+            state,
+            counters: (self.fluid.time(), self.fluid.steps(), self.fluid.last_dt()),
+            next_out: 0.0,
+            next_gauge: self.outputs.next_gauge(),
+            pvd: self.outputs.pvd().to_vec(),
+            coupling: [self.next_sync, self.syncs, self.max_substeps],
+            next_row: self.next_row,
+            forces: self.forces.clone(),
+        }
+    }
+
+    /// Flushes the CSV files (before their lengths go into a restart file).
+    pub fn flush(&mut self) -> Result<(), String> {
+        self.finish()
     }
 
     /// The solid step to use instead of the stable `dt`: the largest
@@ -274,7 +320,7 @@ impl<F: CoupledFluid> Coupling<F> {
             kinds.iter().filter(|&&k| k == crate::backend::cpu_fluid::FluidKind::Fluid).count(),
             kinds.len(),
             self.fluid.steps(),
-            kinds.len() as f64 * self.fluid.steps() as f64 / wall.max(1e-12),
+            kinds.len() as f64 * (self.fluid.steps() - self.steps0) as f64 / wall.max(1e-12),
             self.syncs,
             self.max_substeps,
             ex.iter().sum::<usize>(),

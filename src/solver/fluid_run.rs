@@ -11,6 +11,7 @@ use crate::backend::fluid::FluidBackend;
 use crate::backend::gpu::fluid::GpuFluid;
 use crate::case::fluid::Gauge;
 use crate::case::{Case, FluidSetup};
+use crate::io::restart::{FluidLoop, Restart};
 use crate::io::vtk::{write_pvd, write_vtu, Field};
 use crate::model::walls::CaseParticles;
 use crate::stages::sph::{Kernel, SphConstants, Tait};
@@ -134,20 +135,39 @@ pub struct FluidOutputs {
 impl FluidOutputs {
     /// Prepares the files under `out` (removing a fluid output of an earlier
     /// run; `vtk/` must exist).
-    pub fn new(case: &Case, f: &FluidSetup, all: &CaseParticles, out: &Path) -> Result<Self, String> {
+    /// `resume`: the fluid part of a restart file, whose outputs the run
+    /// continues (later snapshots removed, CSV rows after the checkpoint cut).
+    pub fn new(
+        case: &Case,
+        f: &FluidSetup,
+        all: &CaseParticles,
+        out: &Path,
+        resume: Option<(&crate::io::restart::FluidLoop, &[(String, u64)])>,
+    ) -> Result<Self, String> {
         let err = |e: std::io::Error| format!("{}: {e}", out.display());
-        for stale in ["RunFluid.csv", "Gauges.csv", "PartFluid.pvd"] {
-            let _ = std::fs::remove_file(out.join(stale));
+        let files = resume.map(|r| r.1);
+        match resume {
+            None => {
+                for stale in ["RunFluid.csv", "Gauges.csv", "PartFluid.pvd"] {
+                    let _ = std::fs::remove_file(out.join(stale));
+                }
+            }
+            Some((r, _)) => {
+                super::outputs::remove_outputs_from(&out.join("vtk"), "PartFluid_", ".vtu", r.pvd.len())?;
+                write_pvd(&out.join("PartFluid.pvd"), &r.pvd).map_err(err)?;
+            }
         }
-        let mut run_csv = BufWriter::new(File::create(out.join("RunFluid.csv")).map_err(err)?);
-        writeln!(
-            run_csv,
-            "time [s],step,dt [s],kinetic_energy [J/m],momentum_x [kg/s],momentum_z [kg/s],fluid_active,excluded_domain,excluded_density,excluded_nonfinite,wall_time [s]"
-        )
-        .map_err(err)?;
+        let (mut run_csv, fresh) = super::outputs::open_csv(out, "RunFluid.csv", files)?;
+        if fresh {
+            writeln!(
+                run_csv,
+                "time [s],step,dt [s],kinetic_energy [J/m],momentum_x [kg/s],momentum_z [kg/s],fluid_active,excluded_domain,excluded_density,excluded_nonfinite,wall_time [s]"
+            )
+            .map_err(err)?;
+        }
         let gauge_csv = match &f.gauges {
             Some(g) => {
-                let mut w = BufWriter::new(File::create(out.join("Gauges.csv")).map_err(err)?);
+                let (mut w, fresh) = super::outputs::open_csv(out, "Gauges.csv", files)?;
                 let mut head = String::from("time [s]");
                 for x in &g.list {
                     match x {
@@ -156,7 +176,9 @@ impl FluidOutputs {
                         Gauge::Swl { name, .. } | Gauge::Front { name, .. } => head.push_str(&format!(",{name} [m]")),
                     }
                 }
-                writeln!(w, "{head}").map_err(err)?;
+                if fresh {
+                    writeln!(w, "{head}").map_err(err)?;
+                }
                 Some(w)
             }
             None => None,
@@ -167,8 +189,8 @@ impl FluidOutputs {
             run_csv,
             gauges: f.gauges.clone(),
             gauge_csv,
-            pvd: Vec::new(),
-            next_gauge: 0.0,
+            pvd: resume.map(|r| r.0.pvd.clone()).unwrap_or_default(),
+            next_gauge: resume.map(|r| r.0.next_gauge).unwrap_or(0.0),
             mk,
             nf: all.fluid.len(),
             eps: 1e-12 * case.exec.time_max,
@@ -306,6 +328,11 @@ impl FluidOutputs {
         Ok(())
     }
 
+    /// Entries of `PartFluid.pvd` so far.
+    pub fn pvd(&self) -> &[(f64, String)] {
+        &self.pvd
+    }
+
     /// Flushes the CSV files.
     pub fn finish(&mut self) -> Result<(), String> {
         let err = |e: std::io::Error| format!("{}: {e}", self.out.display());
@@ -364,7 +391,27 @@ fn open_gpu_fluid(cpu: &CpuFluid, choice: BackendChoice) -> Result<Option<GpuFlu
 }
 
 /// Runs a fluid-only case; writes every output under `opts.out_dir`.
-pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOptions, threads: usize) -> Result<RunSummary, String> {
+/// With `resume`, continues the run of a restart file.
+pub fn run_fluid(
+    case: &Case,
+    f: &FluidSetup,
+    all: &CaseParticles,
+    opts: &RunOptions,
+    threads: usize,
+    resume: Option<&Restart>,
+) -> Result<RunSummary, String> {
+    let resume_fluid = match resume {
+        Some(r) => Some((
+            r.fluid.as_ref().ok_or_else(|| {
+                format!(
+                    "{}: the restart file holds no fluid, the case has one",
+                    opts.out_dir.join(crate::io::restart::FILE_NAME).display()
+                )
+            })?,
+            r.files.as_slice(),
+        )),
+        None => None,
+    };
     let r = resolve(case, f, all)?;
     let cpu = build(case, f, all, &r);
     let mut fl = match opts.backend {
@@ -382,19 +429,27 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
     let out = &opts.out_dir;
     let err = |e: std::io::Error| format!("{}: {e}", out.display());
     let vtk_dir = out.join("vtk");
-    if vtk_dir.exists() {
-        std::fs::remove_dir_all(&vtk_dir).map_err(err)?;
+    if resume.is_none() {
+        if vtk_dir.exists() {
+            std::fs::remove_dir_all(&vtk_dir).map_err(err)?;
+        }
+        let _ = std::fs::remove_file(out.join(crate::io::restart::FILE_NAME));
     }
     std::fs::create_dir_all(&vtk_dir).map_err(err)?;
     for stale in super::outputs::COMPLETION_FILES {
         let _ = std::fs::remove_file(out.join(stale));
     }
+    if let Some((r, _)) = resume_fluid {
+        fl.dyn_mut().restore(&r.state, r.counters)?;
+    }
     log_fluid(case, f, all, &r);
     log::info!("stages: {}; backend: {describe}", crate::stages::StagePlan::for_case(case));
-    let mut outputs = FluidOutputs::new(case, f, all, out)?;
+    let mut outputs = FluidOutputs::new(case, f, all, out, resume_fluid)?;
     let start = Instant::now();
     let cpu0 = process_cpu_seconds();
-    let mut next_out = 0.0;
+    let mut next_out = resume_fluid.map(|r| r.0.next_out).unwrap_or(0.0);
+    let wall0 = resume.map(|r| r.wall).unwrap_or(0.0);
+    let steps0 = fl.dyn_ref().steps();
     let eps = 1e-12 * case.exec.time_max;
     let gauge_interval = f.gauges.as_ref().map(|g| g.interval).unwrap_or(0.0);
     let gpu = matches!(fl, Backend::Gpu(_));
@@ -406,11 +461,32 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
             let view = fl.dyn_mut().view();
             outputs.gauges(&view, output_due)?;
             if output_due {
-                outputs.snapshot(&view, start.elapsed().as_secs_f64())?;
+                outputs.snapshot(&view, wall0 + start.elapsed().as_secs_f64())?;
                 while next_out <= time + eps {
                     next_out += case.exec.time_out;
                 }
             }
+        }
+        if output_due {
+            // The checkpoint of this output.
+            outputs.finish()?;
+            let b = fl.dyn_mut();
+            let restart = Restart {
+                case: case.name.clone(),
+                time,
+                wall: wall0 + start.elapsed().as_secs_f64(),
+                files: super::outputs::csv_lengths(out)?,
+                fluid: Some(FluidLoop {
+                    state: b.state(),
+                    counters: (b.time(), b.steps(), b.last_dt()),
+                    next_out,
+                    next_gauge: outputs.next_gauge(),
+                    pvd: outputs.pvd().to_vec(),
+                    ..Default::default()
+                }),
+                ..Default::default()
+            };
+            crate::io::restart::write(out, &restart)?;
         }
         if finished {
             break;
@@ -446,23 +522,24 @@ pub fn run_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, opts: &RunOpt
     };
     let ex = fl.excluded_counts();
     let text = format!(
-        "status completed\ncase {}\nbackend {describe}\nparticles {}\nfluid_particles {nf}\nboundary_particles {}\nsteps {}\ntime {:e}\ndt_last {:e}\nwall_s {wall:.3}\ncpu_s {cpu}\nparticle_steps_per_s {:.4e}\nexcluded {} domain {} density {} nonfinite {}\n",
+        "status completed\ncase {}\nbackend {describe}\nparticles {}\nfluid_particles {nf}\nboundary_particles {}\nsteps {}\ntime {:e}\ndt_last {:e}\nwall_s {wall:.3}\ncpu_s {cpu}\nparticle_steps_per_s {:.4e}\nexcluded {} domain {} density {} nonfinite {}\n{}",
         case.name,
         fl.len(),
         all.walls.len(),
         fl.steps,
         fl.time,
         fl.last_dt,
-        fl.len() as f64 * fl.steps as f64 / wall.max(1e-12),
+        fl.len() as f64 * (fl.steps - steps0) as f64 / wall.max(1e-12),
         ex.iter().sum::<usize>(),
         ex[0],
         ex[1],
-        ex[2]
+        ex[2],
+        resume.map(|r| crate::io::restart::summary_line(r, steps0)).unwrap_or_default()
     );
     crate::io::write_atomic(&out.join("Run.summary"), text.as_bytes()).map_err(|e| format!("Run.summary: {e}"))?;
     log::info!("done: {} steps in {wall:.2} s", fl.steps);
     Ok(RunSummary {
-        steps: fl.steps,
+        steps: fl.steps - steps0,
         time: fl.time,
         dt: fl.last_dt,
         wall,

@@ -1,5 +1,6 @@
 //! Writers of a run directory: `data/Part_NNNN.bin`, `vtk/Part_NNNN.vtu`,
-//! `Part.pvd`, `Run.csv` and `Probe_<name>.csv`.
+//! `Part.pvd`, `Run.csv` and `Probe_<name>.csv`; each starts a fresh run or
+//! continues the one of a restart file.
 
 use crate::backend::{Energies, SolidFields};
 use crate::case::Face;
@@ -16,6 +17,73 @@ use std::path::{Path, PathBuf};
 /// deletes them from its output directory first, so that an earlier run's
 /// never passes for its own.
 pub const COMPLETION_FILES: [&str; 2] = ["Run.summary", "Validation.csv"];
+
+/// The CSV files a run writes, with their lengths when the run continues a
+/// restart (`None`: a fresh run).
+pub type Resume<'a> = Option<&'a [(String, u64)]>;
+
+/// Opens CSV `name` under `dir`. A fresh run creates it empty (the `bool`
+/// is true: write the header); a restart cuts it back to its length at the
+/// checkpoint, dropping the rows written after it, and appends.
+pub fn open_csv(dir: &Path, name: &str, resume: Resume) -> Result<(BufWriter<File>, bool), String> {
+    let path = dir.join(name);
+    let err = |e: std::io::Error| format!("{}: {e}", path.display());
+    let Some(files) = resume else {
+        return Ok((BufWriter::new(File::create(&path).map_err(err)?), true));
+    };
+    let Some(&(_, len)) = files.iter().find(|(n, _)| n == name) else {
+        return Err(format!(
+            "{}: the restart file lists no {name}: the checkpoint comes from a run of another case or version",
+            dir.join(crate::io::restart::FILE_NAME).display()
+        ));
+    };
+    let have = std::fs::metadata(&path)
+        .map(|m| m.len())
+        .map_err(|e| format!("{}: {e}: the restart needs the outputs of the run it continues", path.display()))?;
+    if have < len {
+        return Err(format!(
+            "{}: {have} bytes, but it had {len} at the checkpoint: the file was changed since, the run cannot continue it",
+            path.display()
+        ));
+    }
+    let f = std::fs::OpenOptions::new().write(true).open(&path).map_err(err)?;
+    f.set_len(len).map_err(err)?;
+    drop(f);
+    let f = std::fs::OpenOptions::new().append(true).open(&path).map_err(err)?;
+    Ok((BufWriter::new(f), false))
+}
+
+/// The CSV files of a run directory with their lengths (for a restart file;
+/// flush the writers first).
+pub fn csv_lengths(dir: &Path) -> Result<Vec<(String, u64)>, String> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.ends_with(".csv") && !COMPLETION_FILES.contains(&name.as_str()) {
+            let len = e.metadata().map_err(|x| format!("{}: {x}", e.path().display()))?.len();
+            out.push((name, len));
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+/// Removes the numbered outputs `dir/prefixNNNN.ext` with NNNN >= `from`
+/// (written after the checkpoint a run continues from).
+pub fn remove_outputs_from(dir: &Path, prefix: &str, ext: &str, from: usize) -> Result<(), String> {
+    let Ok(list) = std::fs::read_dir(dir) else { return Ok(()) };
+    for e in list.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let idx = name
+            .strip_prefix(prefix)
+            .and_then(|r| r.strip_suffix(ext))
+            .and_then(|n| n.parse::<usize>().ok());
+        if idx.is_some_and(|k| k >= from) {
+            std::fs::remove_file(e.path()).map_err(|x| format!("{}: {x}", e.path().display()))?;
+        }
+    }
+    Ok(())
+}
 
 /// The VTK fields of a snapshot (names as in ParaView).
 pub fn vtk_fields(p: &SolidParticles, f: &SolidFields) -> Vec<Field> {
@@ -51,6 +119,30 @@ pub struct RunWriter {
 }
 
 impl RunWriter {
+    /// Continues the outputs of a restart: keeps the snapshots up to the
+    /// checkpoint (removing later ones) and appends to `Run.csv`.
+    pub fn resume(dir: &Path, r: &crate::io::restart::Restart) -> Result<Self, String> {
+        for f in COMPLETION_FILES {
+            let _ = std::fs::remove_file(dir.join(f));
+        }
+        remove_outputs_from(&dir.join("data"), "Part_", ".bin", r.outputs as usize)?;
+        remove_outputs_from(&dir.join("vtk"), "Part_", ".vtu", r.outputs as usize)?;
+        let (run_csv, _) = open_csv(dir, "Run.csv", Some(&r.files))?;
+        vtk::write_pvd(&dir.join("Part.pvd"), &r.pvd).map_err(|e| format!("Part.pvd: {e}"))?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            pvd: r.pvd.clone(),
+            run_csv,
+            outputs: r.outputs,
+            last_snapshot: r.outputs.checked_sub(1).map(|k| dir.join("data").join(format!("Part_{k:04}.bin"))),
+        })
+    }
+
+    /// Entries of `Part.pvd` so far.
+    pub fn pvd(&self) -> &[(f64, String)] {
+        &self.pvd
+    }
+
     /// Creates `data/`, `vtk/` and `Run.csv` under `dir` (removing old outputs).
     pub fn new(dir: &Path) -> std::io::Result<Self> {
         for sub in ["data", "vtk"] {
@@ -64,7 +156,7 @@ impl RunWriter {
             let name = old.file_name().to_string_lossy().into_owned();
             if name.starts_with("Probe_") && name.ends_with(".csv")
                 || COMPLETION_FILES.contains(&name.as_str())
-                || ["Reactions.csv", "Fracture.csv"].contains(&name.as_str())
+                || ["Reactions.csv", "Fracture.csv", crate::io::restart::FILE_NAME].contains(&name.as_str())
             {
                 std::fs::remove_file(old.path())?;
             }
@@ -135,17 +227,21 @@ pub struct ProbeWriter {
 }
 
 impl ProbeWriter {
-    /// Creates `Probe_<name>.csv` files with headers naming the sampled particle.
-    pub fn new(dir: &Path, probes: &[(String, [f64; 2], usize, [f64; 2])]) -> std::io::Result<Self> {
+    /// Creates `Probe_<name>.csv` files with headers naming the sampled
+    /// particle (or continues them, see [`open_csv`]).
+    pub fn new(dir: &Path, probes: &[(String, [f64; 2], usize, [f64; 2])], resume: Resume) -> Result<Self, String> {
         let mut files = Vec::new();
         for (name, want, idx, at) in probes {
-            let mut f = BufWriter::new(File::create(dir.join(format!("Probe_{name}.csv")))?);
-            writeln!(
-                f,
-                "# probe {name} at x = {:e} m, z = {:e} m: nearest particle {idx} at x = {:e} m, z = {:e} m",
-                want[0], want[1], at[0], at[1]
-            )?;
-            writeln!(f, "time [s],ux [m],uz [m],sxx [Pa],szz [Pa],sxz [Pa],sigma1 [Pa]")?;
+            let file = format!("Probe_{name}.csv");
+            let (mut f, fresh) = open_csv(dir, &file, resume)?;
+            if fresh {
+                writeln!(
+                    f,
+                    "# probe {name} at x = {:e} m, z = {:e} m: nearest particle {idx} at x = {:e} m, z = {:e} m\ntime [s],ux [m],uz [m],sxx [Pa],szz [Pa],sxz [Pa],sigma1 [Pa]",
+                    want[0], want[1], at[0], at[1]
+                )
+                .map_err(|e| format!("{file}: {e}"))?;
+            }
             files.push(f);
         }
         Ok(Self { files })
@@ -183,14 +279,17 @@ pub struct ReactionWriter {
 }
 
 impl ReactionWriter {
-    /// Creates the file; `info` = (BC name, face, face area \[m^2\]) per BC.
-    pub fn new(dir: &Path, info: Vec<(String, Option<Face>, f64)>) -> std::io::Result<Self> {
-        let mut file = BufWriter::new(File::create(dir.join("Reactions.csv"))?);
-        let mut head = String::from("time [s]");
-        for (name, _, _) in &info {
-            head.push_str(&format!(",{name} Fx [N],{name} Fz [N],{name} sigma_n [Pa]"));
+    /// Creates the file (or continues it, see [`open_csv`]); `info` = (BC
+    /// name, face, face area \[m^2\]) per BC.
+    pub fn new(dir: &Path, info: Vec<(String, Option<Face>, f64)>, resume: Resume) -> Result<Self, String> {
+        let (mut file, fresh) = open_csv(dir, "Reactions.csv", resume)?;
+        if fresh {
+            let mut head = String::from("time [s]");
+            for (name, _, _) in &info {
+                head.push_str(&format!(",{name} Fx [N],{name} Fz [N],{name} sigma_n [Pa]"));
+            }
+            writeln!(file, "{head}").map_err(|e| format!("Reactions.csv: {e}"))?;
         }
-        writeln!(file, "{head}")?;
         Ok(Self { file, info })
     }
 
@@ -223,15 +322,17 @@ pub struct FractureWriter {
 }
 
 impl FractureWriter {
-    /// Creates the file when the case has a fracture stage.
-    pub fn new(dir: &Path, enabled: bool) -> std::io::Result<Self> {
-        let path = dir.join("Fracture.csv");
+    /// Creates the file when the case has a fracture stage (or continues
+    /// it, see [`open_csv`]).
+    pub fn new(dir: &Path, enabled: bool, resume: Resume) -> Result<Self, String> {
         if !enabled {
-            let _ = std::fs::remove_file(&path);
+            let _ = std::fs::remove_file(dir.join("Fracture.csv"));
             return Ok(Self { file: None });
         }
-        let mut f = BufWriter::new(File::create(path)?);
-        writeln!(f, "time [s],step,failed_now,failed_total,first_particle,x [m],z [m]")?;
+        let (mut f, fresh) = open_csv(dir, "Fracture.csv", resume)?;
+        if fresh {
+            writeln!(f, "time [s],step,failed_now,failed_total,first_particle,x [m],z [m]").map_err(|e| format!("Fracture.csv: {e}"))?;
+        }
         Ok(Self { file: Some(f) })
     }
 

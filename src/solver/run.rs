@@ -10,6 +10,7 @@ use crate::backend::gpu::{GpuContext, GpuSolid};
 use crate::backend::{Damping, ForceInput, IntegrateInput, SolidBackend};
 use crate::case::Case;
 use crate::gen::select;
+use crate::io::restart::{Restart, SolidLoop};
 use crate::model::particles::SolidParticles;
 use crate::model::real::Precision;
 use crate::model::walls::WallParticles;
@@ -33,6 +34,12 @@ pub struct RunOptions {
     pub quiet: bool,
     /// Which backend runs the stages.
     pub backend: BackendChoice,
+    /// Continue the run of `out_dir` from its restart file instead of
+    /// starting afresh (see [`crate::io::restart`]).
+    pub restart: bool,
+    /// TimeMax to use instead of the case's \[s\] (to extend a run with
+    /// `restart`, or to stop one early).
+    pub time_max: Option<f64>,
 }
 
 /// `--backend`: where the stages run.
@@ -102,7 +109,7 @@ fn log_adapter(ctx: &GpuContext) {
 /// What a finished run reports.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunSummary {
-    /// Steps taken.
+    /// Steps taken by this invocation (after the checkpoint of a restart).
     pub steps: u64,
     /// Final time \[s\].
     pub time: f64,
@@ -142,7 +149,14 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
             opts.case_dir.display()
         ));
     }
-    let case = crate::case::read_case(&case_path, &[]).map_err(|e| e.to_string())?;
+    let mut case = crate::case::read_case(&case_path, &[]).map_err(|e| e.to_string())?;
+    if let Some(t) = opts.time_max {
+        if !(t > 0.0 && t.is_finite()) {
+            return Err(format!("--time-max {t}: expected a positive time in seconds"));
+        }
+        case.exec.time_max = t;
+    }
+    let case = case;
     let all = crate::io::particle_file::read(&part_path).map_err(|e| e.to_string())?;
     let (particles, walls) = (&all.solid, &all.walls);
     if let Some(r) = &case.resolved {
@@ -166,6 +180,12 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
         ));
     }
     std::fs::create_dir_all(&opts.out_dir).map_err(|e| format!("{}: cannot create output directory: {e}", opts.out_dir.display()))?;
+    let resume = if opts.restart {
+        Some(check_restart(&case, &all, opts)?)
+    } else {
+        None
+    };
+    let resume = resume.as_ref();
     let threads = if opts.threads == 0 {
         std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
     } else {
@@ -183,14 +203,14 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
         crate::gen::summary::write_sites_vtu(&opts.out_dir.join("Walls.vtu"), walls)?;
     }
     let coupled = match (&case.fluid, all.fluid.is_empty(), particles.is_empty()) {
-        (Some(f), false, true) => return pool.install(|| super::fluid_run::run_fluid(&case, f, &all, opts, threads)),
+        (Some(f), false, true) => return pool.install(|| super::fluid_run::run_fluid(&case, f, &all, opts, threads, resume)),
         (Some(f), false, false) => Some(f),
         _ => None,
     };
     let bc = BoundarySetup::new(&case, particles).map_err(|e| e.to_string())?;
     let coupling = || -> Result<Option<Coupling>, String> {
         match coupled {
-            Some(f) => Ok(Some(Coupling::new(&case, f, &all, &opts.out_dir)?)),
+            Some(f) => Ok(Some(Coupling::new(&case, f, &all, &opts.out_dir, resume)?)),
             None => Ok(None),
         }
     };
@@ -207,7 +227,7 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
     let gpu_coupling = |ctx: std::sync::Arc<GpuContext>| {
         move || -> Result<Option<Coupling<GpuFluid>>, String> {
             match coupled {
-                Some(f) => Ok(Some(Coupling::with_fluid(case_ref, f, all_ref, out_ref, |cpu| {
+                Some(f) => Ok(Some(Coupling::with_fluid(case_ref, f, all_ref, out_ref, resume, |cpu| {
                     let mut g = GpuFluid::new(
                         ctx.clone(),
                         cpu.set,
@@ -228,7 +248,7 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
     pool.install(|| match (gpu, opts.precision) {
         (Some(g), _) if coupled.is_some() => {
             let make = gpu_coupling(g.shared_context());
-            run_with(&case, particles, &bc, opts, g, "f32", Some(&make))
+            run_with(&case, particles, &bc, opts, g, "f32", Some(&make), resume)
         }
         (Some(g), _) => run_with(
             &case,
@@ -238,6 +258,7 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
             g,
             "f32",
             None::<&dyn Fn() -> Result<Option<Coupling>, String>>,
+            resume,
         ),
         (None, Precision::F32) => run_with(
             &case,
@@ -247,6 +268,7 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
             CpuSolid::<f32>::new(&case, particles, walls, &bc, threads),
             "f32",
             Some(&coupling),
+            resume,
         ),
         (None, Precision::F64) => run_with(
             &case,
@@ -256,8 +278,65 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
             CpuSolid::<f64>::new(&case, particles, walls, &bc, threads),
             "f64",
             Some(&coupling),
+            resume,
         ),
     })
+}
+
+/// Reads the restart file of `opts.out_dir` and checks that it belongs to
+/// this case and can go on.
+fn check_restart(case: &Case, all: &crate::model::walls::CaseParticles, opts: &RunOptions) -> Result<Restart, String> {
+    let r = crate::io::restart::read(&opts.out_dir)?;
+    let file = opts.out_dir.join(crate::io::restart::FILE_NAME);
+    let n_fluid = all.fluid.len() + all.walls.len() + all.solid.len();
+    let solid_n = r.solid.as_ref().map(|s| s.state.u.len());
+    let fluid_n = r.fluid.as_ref().map(|f| f.state.pos.len());
+    let want_solid = (!all.solid.is_empty()).then_some(all.solid.len());
+    let want_fluid = (!all.fluid.is_empty()).then_some(n_fluid);
+    if r.case != case.name || solid_n != want_solid || fluid_n != want_fluid {
+        return Err(format!(
+            "{}: written by a run of case '{}' with {} solid and {} fluid-side particles, but this is case '{}' with {} and {}: --restart continues the run of the same gencase output",
+            file.display(),
+            r.case,
+            solid_n.unwrap_or(0),
+            fluid_n.unwrap_or(0),
+            case.name,
+            want_solid.unwrap_or(0),
+            want_fluid.unwrap_or(0)
+        ));
+    }
+    if let Some(s) = &r.solid {
+        let want = match (opts.backend, opts.precision) {
+            (_, Precision::F64) => "f64",
+            _ => "f32",
+        };
+        if s.precision != want {
+            return Err(format!(
+                "{}: the run was in {} and this one would be in {want}: continue it with --precision {}",
+                file.display(),
+                s.precision,
+                s.precision
+            ));
+        }
+    }
+    let eps = 1e-9 * r.solid.as_ref().map(|s| s.dt).unwrap_or(1e-12 * case.exec.time_max.abs());
+    if r.time >= case.exec.time_max - eps {
+        return Err(format!(
+            "{}: the run already reached t = {:e} s, TimeMax = {:e} s: nothing to continue (give a later --time-max to extend it)",
+            file.display(),
+            r.time,
+            case.exec.time_max
+        ));
+    }
+    log::info!(
+        "restart: continuing the run of {} from t = {:e} s (output {})",
+        opts.out_dir.display(),
+        r.time,
+        r.outputs
+            .max(r.fluid.as_ref().map(|f| f.pvd.len() as u32).unwrap_or(0))
+            .saturating_sub(1)
+    );
+    Ok(r)
 }
 
 /// Materials that some `<solid>` uses.
@@ -277,6 +356,7 @@ pub fn time_step(case: &Case) -> (f64, f64) {
     (case.exec.dt_fixed.unwrap_or(case.exec.dt_safety * dt_crit), dt_crit)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn run_with<B: SolidBackend, F: CoupledFluid>(
     case: &Case,
     p: &SolidParticles,
@@ -285,7 +365,17 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
     mut solid: B,
     precision: &str,
     coupling: Option<&dyn Fn() -> Result<Option<Coupling<F>>, String>>,
+    resume: Option<&Restart>,
 ) -> Result<RunSummary, String> {
+    let resume_solid = match resume {
+        Some(r) => Some(r.solid.as_ref().ok_or_else(|| {
+            format!(
+                "{}: the restart file holds no solid, the case has one",
+                opts.out_dir.join(crate::io::restart::FILE_NAME).display()
+            )
+        })?),
+        None => None,
+    };
     let plan = StagePlan::for_case(case);
     let (mut dt, dt_crit) = time_step(case);
     // The fluid of a coupled case; its step may shorten the solid's.
@@ -326,7 +416,20 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
     }
     let particle_bonds = p.particle_bond_count();
 
-    let mut writer = RunWriter::new(&opts.out_dir).map_err(|e| format!("{}: cannot prepare outputs: {e}", opts.out_dir.display()))?;
+    if let Some(s) = resume_solid {
+        if s.dt != dt {
+            return Err(format!(
+                "{}: the run used the time step {:e} s, this case gives {dt:e} s: it comes from another set-up of the case",
+                opts.out_dir.join(crate::io::restart::FILE_NAME).display(),
+                s.dt
+            ));
+        }
+    }
+    let files = resume.map(|r| r.files.as_slice());
+    let mut writer = match resume {
+        Some(r) => RunWriter::resume(&opts.out_dir, r)?,
+        None => RunWriter::new(&opts.out_dir).map_err(|e| format!("{}: cannot prepare outputs: {e}", opts.out_dir.display()))?,
+    };
 
     // Probes: nearest particle of each point.
     let probe_idx: Vec<usize> = case
@@ -366,10 +469,9 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
                 )
             })
             .collect();
-        Some(ReactionWriter::new(&opts.out_dir, info).map_err(|e| format!("{}: {e}", opts.out_dir.display()))?)
+        Some(ReactionWriter::new(&opts.out_dir, info, files)?)
     };
-    let mut fracture_log =
-        FractureWriter::new(&opts.out_dir, plan.has(Stage::Fracture)).map_err(|e| format!("{}: {e}", opts.out_dir.display()))?;
+    let mut fracture_log = FractureWriter::new(&opts.out_dir, plan.has(Stage::Fracture), files)?;
     let mut failures = FailureTally::default();
     let mut probes = match &case.probes {
         Some(pr) => {
@@ -379,7 +481,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
                 .zip(&probe_idx)
                 .map(|(q, &i)| (q.name.clone(), q.pos, i, p.pos[i]))
                 .collect();
-            Some(ProbeWriter::new(&opts.out_dir, &info).map_err(|e| format!("{}: {e}", opts.out_dir.display()))?)
+            Some(ProbeWriter::new(&opts.out_dir, &info, files)?)
         }
         None => None,
     };
@@ -450,7 +552,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
         }
     };
 
-    if !case.initial_velocities.is_empty() {
+    if resume_solid.is_none() && !case.initial_velocities.is_empty() {
         let v: Vec<[f64; 2]> = (0..p.len())
             .map(|i| {
                 case.initial_velocities
@@ -462,10 +564,12 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
             .collect();
         solid.set_state(&vec![[0.0; 2]; p.len()], &v);
     }
-    solid.bond_sums();
-    solid.bond_force(&force_input(0.0, 0, false));
-    if plan.has(Stage::Collision) {
-        solid.collide(dt);
+    if resume_solid.is_none() {
+        solid.bond_sums();
+        solid.bond_force(&force_input(0.0, 0, false));
+        if plan.has(Stage::Collision) {
+            solid.collide(dt);
+        }
     }
     let health_every = 200u64;
     // Something did work on the body since the last output (gravity always does).
@@ -474,10 +578,34 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
     let mut loaded = bc.tables(case, 0.0).loads.iter().any(|f| f[0] != 0.0 || f[1] != 0.0);
     let mut energy = EnergyWatch::default();
     let mut failures_at_output = 0usize;
+    // Wall time of the earlier segments of a restarted run.
+    let mut wall0 = 0.0;
+    if let (Some(s), Some(r)) = (resume_solid, resume) {
+        solid.restore(&s.state)?;
+        (t, step, next_out, next_probe) = (r.time, s.step, s.next_out, s.next_probe);
+        (driven, loaded) = (s.driven, s.loaded);
+        failures.total = s.failures_total as usize;
+        failures.first = s.first_failure.map(|(t, st, i)| (t, st, i as usize));
+        failures_at_output = s.failures_at_output as usize;
+        energy = EnergyWatch {
+            reference: s.energy_reference,
+            max_seen: s.energy_max,
+        };
+        (residual, best_residual, stale_checks) = (s.residual, s.best_residual, s.stale_checks);
+        mu2_history = s.mu2_history.iter().copied().collect();
+        wall0 = r.wall;
+    }
+    let step0 = step;
+    // The first pass of a restarted run starts right after the output of
+    // its checkpoint: probes, reactions, the first half kick and the output
+    // are done.
+    let mut resumed = resume_solid.is_some();
     loop {
         let finished = t >= case.exec.time_max - eps || converged.is_some();
         let output_due = step == 0 || t >= next_out - eps || finished;
-        let probe_due = plan.has(Stage::Probes) && (probe_interval == 0.0 || t >= next_probe - eps);
+        let skip = std::mem::take(&mut resumed);
+        let output_due = output_due && !skip;
+        let probe_due = !skip && plan.has(Stage::Probes) && (probe_interval == 0.0 || t >= next_probe - eps);
         if probe_due {
             let samples = solid.sample(&probe_idx);
             probes.as_mut().expect("probes exist").write(t, &samples)?;
@@ -485,7 +613,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
                 next_probe += probe_interval;
             }
         }
-        if let Some(rw) = reactions.as_mut() {
+        if let Some(rw) = reactions.as_mut().filter(|_| !skip) {
             if probe_due || output_due {
                 let rows: Vec<[f64; 2]> = reaction_bcs
                     .iter()
@@ -499,7 +627,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
             }
         }
         let sync_due = fsi.as_ref().is_some_and(|c| c.due(step));
-        if output_due || sync_due {
+        if !skip && (output_due || sync_due) {
             // Velocity at the integer time for the output or the fluid, then the second half kick.
             solid.integrate(&integrate_input(t, if step == 0 { 0.0 } else { 0.5 * dt }, 0.0));
         }
@@ -539,7 +667,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
                 dt,
                 residual,
                 damping,
-                start.elapsed().as_secs_f64(),
+                wall0 + start.elapsed().as_secs_f64(),
                 precision,
             )?;
             log::info!(
@@ -557,8 +685,55 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
                 next_out += case.exec.time_out;
             }
             if let Some(c) = fsi.as_mut() {
-                c.output(start.elapsed().as_secs_f64())?;
+                c.output(wall0 + start.elapsed().as_secs_f64())?;
             }
+            // The checkpoint of this output: everything the loop needs to
+            // go on from here, and the length of every CSV.
+            let t_checkpoint = Instant::now();
+            if let Some(pw) = probes.as_mut() {
+                pw.flush()?;
+            }
+            if let Some(rw) = reactions.as_mut() {
+                rw.flush()?;
+            }
+            fracture_log.flush()?;
+            let fluid = match fsi.as_mut() {
+                Some(c) => {
+                    c.flush()?;
+                    Some(c.checkpoint())
+                }
+                None => None,
+            };
+            let restart = Restart {
+                case: case.name.clone(),
+                time: t,
+                wall: wall0 + start.elapsed().as_secs_f64(),
+                outputs: writer.outputs,
+                pvd: writer.pvd().to_vec(),
+                files: super::outputs::csv_lengths(&opts.out_dir)?,
+                solid: Some(SolidLoop {
+                    step,
+                    dt,
+                    precision: precision.to_string(),
+                    next_out,
+                    next_probe,
+                    driven,
+                    loaded,
+                    failures_total: failures.total as u64,
+                    failures_at_output: failures_at_output as u64,
+                    first_failure: failures.first.map(|(t, s, i)| (t, s, i as u64)),
+                    energy_reference: energy.reference,
+                    energy_max: energy.max_seen,
+                    residual,
+                    best_residual,
+                    stale_checks,
+                    mu2_history: mu2_history.iter().copied().collect(),
+                    state: solid.checkpoint(),
+                }),
+                fluid,
+            };
+            crate::io::restart::write(&opts.out_dir, &restart)?;
+            log::debug!("Restart.bin written in {:.3} s", t_checkpoint.elapsed().as_secs_f64());
             if finished {
                 break;
             }
@@ -575,7 +750,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
             }
             c.sync(&mut solid, step, s_out - step)?;
         }
-        if output_due || sync_due {
+        if skip || output_due || sync_due {
             let ii = integrate_input(t + 0.5 * dt, 0.5 * dt, dt);
             driven |= ii.velocity.iter().any(|v| v[0] != 0.0 || v[1] != 0.0);
             solid.integrate(&ii);
@@ -687,7 +862,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
         }
     }
     let summary = RunSummary {
-        steps: step,
+        steps: step - step0,
         time: t,
         dt,
         wall,
@@ -702,7 +877,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
         _ => "NaN".to_string(),
     };
     let text = format!(
-        "status completed\ncase {}\nbackend {}\nparticles {}\nparticle_bonds {}\nsteps {}\ntime {:e}\ndt {:e}\nwall_s {:.3}\ncpu_s {cpu}\nparticle_steps_per_s {:.4e}\nbond_updates_per_s {:.4e}\nrelaxation {}\nresidual {:e}\nfailed_particles {}\nfirst_fracture {}\n",
+        "status completed\ncase {}\nbackend {}\nparticles {}\nparticle_bonds {}\nsteps {}\ntime {:e}\ndt {:e}\nwall_s {:.3}\ncpu_s {cpu}\nparticle_steps_per_s {:.4e}\nbond_updates_per_s {:.4e}\nrelaxation {}\nresidual {:e}\nfailed_particles {}\nfirst_fracture {}\n{}",
         case.name,
         solid.describe(),
         p.len(),
@@ -711,7 +886,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
         t,
         dt,
         wall,
-        p.len() as f64 * step as f64 / wall.max(1e-12),
+        p.len() as f64 * (step - step0) as f64 / wall.max(1e-12),
         summary.bond_updates_per_s(),
         match (&relax, converged) {
             (None, _) => "none".to_string(),
@@ -723,7 +898,8 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
         match first_failure {
             Some((t, s, i)) => format!("t {t:e} step {s} particle {i}"),
             None => "none".to_string(),
-        }
+        },
+        resume.map(|r| crate::io::restart::summary_line(r, step0)).unwrap_or_default()
     );
     let text = match &fsi {
         Some(c) => text + &c.summary_lines(wall),
@@ -731,7 +907,8 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
     };
     crate::io::write_atomic(&opts.out_dir.join("Run.summary"), text.as_bytes()).map_err(|e| format!("Run.summary: {e}"))?;
     log::info!(
-        "done: {step} steps in {wall:.2} s ({:.3e} particle-bond updates/s)",
+        "done: {} steps in {wall:.2} s ({:.3e} particle-bond updates/s)",
+        step - step0,
         summary.bond_updates_per_s()
     );
     Ok(summary)

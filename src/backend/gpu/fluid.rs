@@ -92,7 +92,13 @@ pub struct GpuFluid {
     bytes: u64,
     /// The solid dummies are particles solid_range.0..solid_range.1.
     solid_range: (usize, usize),
+    /// Exclusions restored by [`GpuFluid::restore`] (their step on the
+    /// device is unknown; empty otherwise).
+    prior_exclusions: Vec<Option<(Exclusion, f64)>>,
 }
+
+/// Word of the device's fluid state that counts the steps (FS_STEPS of sph_common.wgsl).
+const FS_STEPS_WORD: usize = 2;
 
 fn dispatch_dims(items: usize, max_dim: u32) -> [u32; 2] {
     let total = (items as u32).div_ceil(WORKGROUP).max(1);
@@ -325,6 +331,7 @@ impl GpuFluid {
             collapsed: None,
             bytes,
             solid_range,
+            prior_exclusions: Vec::new(),
         };
         f.arm(f32::INFINITY);
         Ok(f)
@@ -610,6 +617,60 @@ impl GpuFluid {
         Ok(())
     }
 
+    /// Puts back a state and its counters (time, steps, last dt) for a
+    /// restart: positions, velocities, densities and flags on the device and
+    /// the device's step and exclusion counters. Particles excluded before
+    /// the restart keep the exclusion time of `state` (held on the host).
+    pub fn restore(&mut self, state: &FluidState, counters: (f64, u64, f64)) -> Result<(), String> {
+        let n = self.n;
+        if [state.pos.len(), state.vel.len(), state.rho.len(), state.excluded.len()] != [n; 4] {
+            return Err(format!(
+                "the checkpoint holds {} fluid-side particles, the case {n}",
+                state.pos.len()
+            ));
+        }
+        if counters.1 >= (1 << 29) {
+            return Err(format!("{} fluid steps: more than the GPU's step counter holds", counters.1));
+        }
+        if self.queued > 0 {
+            self.sync()?;
+        }
+        let lo = self.set.domain.0;
+        let rho0 = self.set.sph.eos.rho0;
+        let pos32: Vec<[f32; 2]> = state.pos.iter().map(|p| [(p[0] - lo[0]) as f32, (p[1] - lo[1]) as f32]).collect();
+        let vel32: Vec<[f32; 2]> = state.vel.iter().map(|v| [v[0] as f32, v[1] as f32]).collect();
+        let rho32: Vec<f32> = state.rho.iter().map(|r| (r - rho0) as f32).collect();
+        let mut excluded = [0u32; 3];
+        let info: Vec<u32> = (0..n)
+            .map(|i| {
+                let why = match state.excluded[i] {
+                    None => 0,
+                    Some((e, _)) => {
+                        excluded[e as usize] += 1;
+                        e as u32 + 1
+                    }
+                };
+                (self.kind[i] == FluidKind::Fluid) as u32 | (why << 1)
+            })
+            .collect();
+        let mut words = [0u32; 7];
+        words[FS_STEPS_WORD] = counters.1 as u32;
+        words[3..6].copy_from_slice(&excluded);
+        let q = &self.ctx.queue;
+        q.write_buffer(self.buf(binding::POS), 0, bytemuck::cast_slice(&pos32));
+        q.write_buffer(self.buf(binding::VEL), 0, bytemuck::cast_slice(&vel32));
+        q.write_buffer(self.buf(binding::RHO), 0, bytemuck::cast_slice(&rho32));
+        q.write_buffer(self.buf(binding::INFO), 0, bytemuck::cast_slice(&info));
+        q.write_buffer(self.buf(binding::FSTATE), 0, bytemuck::cast_slice(&words));
+        self.time = counters.0;
+        self.times = vec![counters.0; counters.1 as usize];
+        self.last_dt = counters.2;
+        self.excluded = excluded.map(|x| x as usize);
+        self.collapsed = None;
+        self.prior_exclusions = state.excluded.clone();
+        Ok(())
+    }
+
     /// True when some particles are solid dummies (a coupled case).
     pub fn has_solid(&self) -> bool {
         self.solid_range.1 > self.solid_range.0
@@ -750,7 +811,8 @@ impl GpuFluid {
         let rho = bytemuck::cast_slice::<u8, f32>(&b[2]).iter().map(|&r| r as f64 + rho0).collect();
         let excluded = bytemuck::cast_slice::<u8, u32>(&b[3])
             .iter()
-            .map(|&w| {
+            .enumerate()
+            .map(|(i, &w)| {
                 let why = match (w >> 1) & 3 {
                     0 => return None,
                     1 => Exclusion::OutOfDomain,
@@ -758,6 +820,9 @@ impl GpuFluid {
                     _ => Exclusion::NonFinite,
                 };
                 let s = (w >> 3) as usize;
+                if let Some(Some(e)) = self.prior_exclusions.get(i).filter(|_| s == 0) {
+                    return Some(*e);
+                }
                 Some((
                     why,
                     if s == 0 {

@@ -19,7 +19,7 @@ mod pipeline;
 pub use context::GpuContext;
 pub use fluid::GpuFluid;
 
-use super::{Damping, Energies, ForceInput, ForceReductions, Health, IntegrateInput, RawState, SolidBackend, SolidFields};
+use super::{Damping, Energies, ForceInput, ForceReductions, Health, IntegrateInput, RawState, SolidBackend, SolidCheckpoint, SolidFields};
 use crate::case::Case;
 use crate::model::lattice::{reference_length, reference_vector, NO_NEIGHBOUR, SLOTS};
 use crate::model::particles::SolidParticles;
@@ -925,6 +925,45 @@ impl SolidBackend for GpuSolid {
             ts: vec2s(&b[3]),
             intact: bytemuck::cast_slice::<u8, u32>(&b[4]).to_vec(),
         }
+    }
+
+    fn checkpoint(&mut self) -> SolidCheckpoint {
+        let b = self.read(&[binding::U, binding::U_COMP, binding::V, binding::ACC, binding::INTACT]);
+        let adaptive_damping = if self.adaptive_started {
+            let state = self.buf(binding::STATE).clone();
+            let s = self.submit(&[(&state, 0, 4)]);
+            Some(bytemuck::cast_slice::<u8, f32>(&s[0])[0] as f64)
+        } else {
+            None
+        };
+        SolidCheckpoint {
+            u: vec2s(&b[0]),
+            u_comp: vec2s(&b[1]),
+            v: vec2s(&b[2]),
+            acc: vec2s(&b[3]),
+            intact: bytemuck::cast_slice::<u8, u32>(&b[4]).to_vec(),
+            adaptive_damping,
+        }
+    }
+
+    fn restore(&mut self, c: &SolidCheckpoint) -> Result<(), String> {
+        let n = self.n;
+        if [c.u.len(), c.u_comp.len(), c.v.len(), c.acc.len(), c.intact.len()] != [n; 5] {
+            return Err(format!("the checkpoint holds {} particles, the case {n}", c.u.len()));
+        }
+        self.submit(&[]);
+        let f = |a: &[[f64; 2]]| -> Vec<[f32; 2]> { a.iter().map(|x| [x[0] as f32, x[1] as f32]).collect() };
+        let q = &self.ctx.queue;
+        q.write_buffer(self.buf(binding::U), 0, bytemuck::cast_slice(&f(&c.u)));
+        q.write_buffer(self.buf(binding::U_COMP), 0, bytemuck::cast_slice(&f(&c.u_comp)));
+        q.write_buffer(self.buf(binding::V), 0, bytemuck::cast_slice(&f(&c.v)));
+        q.write_buffer(self.buf(binding::ACC), 0, bytemuck::cast_slice(&f(&c.acc)));
+        q.write_buffer(self.buf(binding::INTACT), 0, bytemuck::cast_slice(&c.intact));
+        if let Some(d) = c.adaptive_damping {
+            q.write_buffer(self.buf(binding::STATE), 0, bytemuck::cast_slice(&[d as f32, 0.0, 0.0, 0.0]));
+            self.adaptive_started = true;
+        }
+        Ok(())
     }
 
     fn fault(&mut self) -> Option<String> {

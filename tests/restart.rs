@@ -1,0 +1,253 @@
+//! Restarts (`lpmsph-solver --restart`): a run stopped at an output and
+//! continued from its `Restart.bin` must give the outputs of the run that
+//! was never stopped, bit for bit (every CSV but its wall-time column,
+//! every snapshot, every .vtu and .pvd), on the solid, fluid and coupled
+//! paths, on the CPU and on the GPU. Rows and snapshots a killed run wrote
+//! after its checkpoint are cut off. What a restart cannot continue is a
+//! one-line error.
+
+mod common;
+use common::*;
+use std::path::Path;
+use std::process::Output;
+
+/// The output files directly in `dir`, sorted (the run's own; not the
+/// wall-time-bearing `Run.summary` and `Restart.bin`).
+fn outputs_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.path().is_file())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| !["Run.summary", "Restart.bin"].contains(&n.as_str()) && !n.ends_with(".tmp"))
+        .collect();
+    names.sort();
+    names
+}
+
+/// Every output file of `a` (top level, data/, vtk/) is in `b` with the same
+/// bytes; in `Run.csv` and `RunFluid.csv` the wall-time column is left out.
+/// `Run.summary` and `Restart.bin` hold wall times and are not compared.
+fn assert_same_outputs(a: &Path, b: &Path) {
+    let mut compared = 0;
+    for sub in ["", "data", "vtk"] {
+        let (da, db) = (a.join(sub), b.join(sub));
+        if !da.exists() {
+            continue;
+        }
+        let (names, other) = (outputs_in(&da), outputs_in(&db));
+        assert_eq!(names, other, "{}: the two runs wrote different files", db.display());
+        for n in &names {
+            let (fa, fb) = (std::fs::read(da.join(n)).unwrap(), std::fs::read(db.join(n)).unwrap());
+            if n == "Run.csv" || n == "RunFluid.csv" {
+                let drop_wall = |t: &[u8]| -> Vec<String> {
+                    String::from_utf8_lossy(t)
+                        .lines()
+                        .map(|l| l.rsplit_once(',').map(|x| x.0).unwrap_or(l).to_string())
+                        .collect()
+                };
+                assert_eq!(
+                    drop_wall(&fa),
+                    drop_wall(&fb),
+                    "{}: differs (wall time left out)",
+                    db.join(n).display()
+                );
+            } else {
+                assert!(fa == fb, "{}: differs from {}", db.join(n).display(), da.join(n).display());
+            }
+            compared += 1;
+        }
+    }
+    assert!(compared > 5, "only {compared} files compared");
+}
+
+fn ok(o: &Output, what: &str) {
+    assert!(o.status.success(), "{what} failed: {}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// Runs `case` once to `t_end` and once stopped at `t_stop` then continued
+/// with --restart (after `damage` has played a killed run's leftovers);
+/// returns the two run directories.
+fn straight_and_restarted(
+    case: &str,
+    name: &str,
+    vars: &[(&str, &str)],
+    extra: &[&str],
+    t_stop: &str,
+    t_end: &str,
+    damage: impl Fn(&Path),
+) -> (std::path::PathBuf, std::path::PathBuf) {
+    let d = scratch(name);
+    ok(&gencase(case, &d, vars), "gencase");
+    let (a, b) = (d.join("straight"), d.join("restarted"));
+    let with = |out: &Path, more: &[&str]| {
+        let mut args: Vec<&str> = vec!["--out", out.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(more);
+        solver(&d, &args)
+    };
+    ok(&with(&a, &["--time-max", t_end]), "the straight run");
+    ok(&with(&b, &["--time-max", t_stop]), "the first segment");
+    damage(&b);
+    let o = with(&b, &["--restart", "--time-max", t_end]);
+    ok(&o, "the restart");
+    let summary = std::fs::read_to_string(b.join("Run.summary")).unwrap();
+    assert!(summary.contains("restarted_from t "), "{summary}");
+    (a, b)
+}
+
+/// What a run killed after its checkpoint leaves: CSV rows and a snapshot
+/// written after it.
+fn leftovers(dir: &Path) {
+    use std::io::Write;
+    for f in [
+        "Run.csv",
+        "Fracture.csv",
+        "Probe_mid_low.csv",
+        "Fsi.csv",
+        "Gauges.csv",
+        "RunFluid.csv",
+    ] {
+        if let Ok(mut w) = std::fs::OpenOptions::new().append(true).open(dir.join(f)) {
+            writeln!(w, "9.9e9,written after the checkpoint by the killed run").unwrap();
+        }
+    }
+    if dir.join("data").exists() {
+        std::fs::write(dir.join("data/Part_0999.bin"), b"half a snapshot").unwrap();
+    }
+}
+
+#[test]
+fn restart_continues_a_fracturing_solid_run_bit_for_bit() {
+    // Case D at Dp = 1 mm: the crack starts before the stop (26.5 us) and
+    // runs on after it; both precisions.
+    for prec in ["f32", "f64"] {
+        let (a, b) = straight_and_restarted(
+            "xml_cases/D_crack_branching/CaseD_Def.xml",
+            &format!("restart_solid_{prec}"),
+            &[("dp", "1e-3")],
+            &["--backend", "cpu", "--threads", "1", "--precision", prec],
+            "3.5e-5",
+            "5e-5",
+            leftovers,
+        );
+        assert_same_outputs(&a, &b);
+        let rows = csv(&b.join("Fracture.csv"));
+        assert!(
+            rows.iter().any(|r| r[0] < 3.5e-5) && rows.iter().any(|r| r[0] > 3.5e-5),
+            "{prec}: failures on both sides of the restart expected: {rows:?}"
+        );
+    }
+}
+
+#[test]
+fn restart_continues_a_coupled_fsi_run_bit_for_bit() {
+    // Case F (cracked plate) at Dp = 2 mm: fluid, solid, coupling schedule,
+    // gauges, probes and reactions across the restart.
+    let (a, b) = straight_and_restarted(
+        "xml_cases/F_rahimi_plate/RahimiCrack_Def.xml",
+        "restart_fsi",
+        &[("dp", "0.002"), ("tout", "0.001")],
+        &["--backend", "cpu", "--threads", "1"],
+        "0.002",
+        "0.004",
+        leftovers,
+    );
+    assert_same_outputs(&a, &b);
+    assert!(csv(&b.join("Fsi.csv")).len() > 10, "Fsi.csv rows expected every 0.2 ms");
+}
+
+#[test]
+fn restart_continues_a_fluid_run_bit_for_bit() {
+    let (a, b) = straight_and_restarted(
+        "xml_cases/dam_break/DamBreak_Def.xml",
+        "restart_fluid",
+        &[("dp", "0.005")],
+        &["--backend", "cpu", "--threads", "1"],
+        "0.04",
+        "0.08",
+        leftovers,
+    );
+    assert_same_outputs(&a, &b);
+}
+
+#[test]
+fn gpu_restart_continues_solid_and_fluid_runs_bit_for_bit() {
+    if gpu().is_none() {
+        return;
+    }
+    let (a, b) = straight_and_restarted(
+        "xml_cases/D_crack_branching/CaseD_Def.xml",
+        "restart_gpu_solid",
+        &[("dp", "1e-3")],
+        &["--backend", "gpu"],
+        "2.5e-5",
+        "5e-5",
+        leftovers,
+    );
+    assert_same_outputs(&a, &b);
+    let (a, b) = straight_and_restarted(
+        "xml_cases/dam_break/DamBreak_Def.xml",
+        "restart_gpu_fluid",
+        &[("dp", "0.005")],
+        &["--backend", "gpu"],
+        "0.02",
+        "0.06",
+        leftovers,
+    );
+    assert_same_outputs(&a, &b);
+}
+
+/// The solver's error: exactly one line, non-zero exit.
+fn one_line_error(o: &Output) -> String {
+    assert!(!o.status.success(), "expected a failure: {}", String::from_utf8_lossy(&o.stdout));
+    let e = String::from_utf8_lossy(&o.stderr).trim().to_string();
+    assert_eq!(e.lines().count(), 1, "one line expected: {e}");
+    e
+}
+
+#[test]
+fn restart_refuses_what_it_cannot_continue() {
+    let d = pipeline(
+        "xml_cases/D_crack_branching/CaseD_Def.xml",
+        "restart_errors",
+        &[("dp", "2e-3")],
+        &["--backend", "cpu", "--time-max", "1e-5"],
+    );
+    // A finished run: nothing to continue without a later --time-max.
+    let e = one_line_error(&solver(&d, &["--backend", "cpu", "--restart", "--time-max", "1e-5"]));
+    assert!(e.contains("Restart.bin") && e.contains("nothing to continue"), "{e}");
+    // Another precision.
+    let e = one_line_error(&solver(&d, &["--backend", "cpu", "--restart", "--precision", "f64"]));
+    assert!(e.contains("--precision f32"), "{e}");
+    // A CSV cut short since the checkpoint.
+    let run_csv = std::fs::read_to_string(d.join("Run.csv")).unwrap();
+    std::fs::write(d.join("Run.csv"), &run_csv[..run_csv.len() / 2]).unwrap();
+    let e = one_line_error(&solver(&d, &["--backend", "cpu", "--restart"]));
+    assert!(e.contains("Run.csv") && e.contains("changed since"), "{e}");
+    // Another case's restart file.
+    let other = pipeline(
+        "xml_cases/dam_break/DamBreak_Def.xml",
+        "restart_errors_other",
+        &[("dp", "0.01")],
+        &["--time-max", "0.01"],
+    );
+    std::fs::copy(d.join("Restart.bin"), other.join("Restart.bin")).unwrap();
+    let e = one_line_error(&solver(&other, &["--restart"]));
+    assert!(e.contains("written by a run of case 'CaseD'"), "{e}");
+    // No restart file at all.
+    let fresh = scratch("restart_errors_fresh");
+    ok(
+        &gencase("xml_cases/D_crack_branching/CaseD_Def.xml", &fresh, &[("dp", "2e-3")]),
+        "gencase",
+    );
+    let e = one_line_error(&solver(&fresh, &["--restart"]));
+    assert!(e.contains("Restart.bin") && e.contains("cannot read"), "{e}");
+    // A time that is not one.
+    let e = one_line_error(&solver(&fresh, &["--time-max", "0"]));
+    assert!(e.contains("--time-max"), "{e}");
+    // A corrupt restart file.
+    std::fs::write(fresh.join("Restart.bin"), b"LPMSPHRS\x01\x00\x00\x00").unwrap();
+    let e = one_line_error(&solver(&fresh, &["--restart"]));
+    assert!(e.contains("Restart.bin") && e.contains("truncated"), "{e}");
+}
