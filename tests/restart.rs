@@ -172,7 +172,7 @@ fn restart_continues_a_fluid_run_bit_for_bit() {
 }
 
 #[test]
-fn gpu_restart_continues_solid_and_fluid_runs_bit_for_bit() {
+fn gpu_restart_continues_solid_fluid_and_coupled_runs_bit_for_bit() {
     if gpu().is_none() {
         return;
     }
@@ -193,6 +193,17 @@ fn gpu_restart_continues_solid_and_fluid_runs_bit_for_bit() {
         &["--backend", "gpu"],
         "0.02",
         "0.06",
+        leftovers,
+    );
+    assert_same_outputs(&a, &b);
+    // The coupled case, as a long GPU run split into calls would be.
+    let (a, b) = straight_and_restarted(
+        "xml_cases/F_rahimi_plate/RahimiCrack_Def.xml",
+        "restart_gpu_fsi",
+        &[("dp", "0.002"), ("tout", "0.0005")],
+        &["--backend", "gpu"],
+        "0.001",
+        "0.002",
         leftovers,
     );
     assert_same_outputs(&a, &b);
