@@ -128,6 +128,7 @@ fn tool(name: &str) -> PathBuf {
         "lpmsph-sif" => env!("CARGO_BIN_EXE_lpmsph-sif"),
         "lpmsph-plot" => env!("CARGO_BIN_EXE_lpmsph-plot"),
         "lpmsph-validate" => env!("CARGO_BIN_EXE_lpmsph-validate"),
+        "lpmsph-study" => env!("CARGO_BIN_EXE_lpmsph-study"),
         _ => unreachable!("no tool {name}"),
     })
 }
@@ -820,5 +821,76 @@ fn case_g_gate_breaks_off_and_falls_onto_the_floor_on_the_paper_timeline() {
     assert!(
         lowest > -0.5 * p.dp,
         "a gate particle at z = {lowest} m, through the floor's top layer"
+    );
+}
+
+/// `lpmsph-study --resume` on case D (Dp = 2 and 1 mm): the finished run is
+/// measured again without running (its Run.summary untouched), the run
+/// stopped part-way (the solver rerun with --time-max, as a killed job
+/// leaves it) continues from its Restart.bin, and study.csv measures what
+/// the uninterrupted study measured, digit for digit; after the case file
+/// changed, every run starts afresh.
+#[test]
+fn study_resume_reuses_finished_runs_and_continues_stopped_ones() {
+    main_bin("gencase");
+    let out = scratch("study_resume");
+    // A copy of the case, edited at the end.
+    let case = out.join("CaseD_Def.xml");
+    std::fs::copy(workspace().join("xml_cases/D_crack_branching/CaseD_Def.xml"), &case).unwrap();
+    let args = [case.to_str().unwrap(), "--dp", "2e-3,1e-3", "--out", out.to_str().unwrap()];
+    run_ok(&tool("lpmsph-study"), &args);
+    let first = std::fs::read_to_string(out.join("study.csv")).unwrap();
+    let (coarse, fine) = (out.join("runs/dp2e-3_cpu_f32"), out.join("runs/dp1e-3_cpu_f32"));
+    let coarse_summary = std::fs::read(coarse.join("Run.summary")).unwrap();
+    // The fine run stopped at 25 us: no Run.summary, a Restart.bin there.
+    run_ok(
+        &main_bin("lpmsph-solver"),
+        &[
+            fine.to_str().unwrap(),
+            "--quiet",
+            "--backend",
+            "cpu",
+            "--threads",
+            "1",
+            "--time-max",
+            "2.5e-5",
+        ],
+    );
+    std::fs::remove_file(fine.join("Run.summary")).unwrap();
+    let mut resumed = args.to_vec();
+    resumed.push("--resume");
+    let said = run_ok(&tool("lpmsph-study"), &resumed);
+    assert!(said.contains("dp2e-3_cpu_f32: finished by an earlier study"), "{said}");
+    assert!(said.contains("dp1e-3_cpu_f32: continuing from its Restart.bin"), "{said}");
+    assert_eq!(
+        std::fs::read(coarse.join("Run.summary")).unwrap(),
+        coarse_summary,
+        "the finished run ran again"
+    );
+    let fine_summary = std::fs::read_to_string(fine.join("Run.summary")).unwrap();
+    assert!(
+        fine_summary.contains("restarted_from t ") && fine_summary.contains("wall_total_s"),
+        "{fine_summary}"
+    );
+    // Same measurements: every column but the run's cost (wall, CPU use, rates).
+    let keep = |t: &str| -> Vec<String> {
+        t.lines()
+            .map(|l| {
+                let c: Vec<&str> = l.split(',').collect();
+                [&c[..6], &c[10..]].concat().join(",")
+            })
+            .collect()
+    };
+    let second = std::fs::read_to_string(out.join("study.csv")).unwrap();
+    assert_eq!(keep(&first), keep(&second));
+    assert!(out.join("study.summary").exists());
+    // An edited case file: nothing is reused.
+    let mut text = std::fs::read_to_string(&case).unwrap();
+    text.push_str("<!-- edited -->\n");
+    std::fs::write(&case, text).unwrap();
+    let said = run_ok(&tool("lpmsph-study"), &resumed);
+    assert!(
+        !said.contains("finished by an earlier study") && !said.contains("continuing from"),
+        "{said}"
     );
 }

@@ -93,6 +93,9 @@ pub struct Restart {
     pub time: f64,
     /// Wall time of the run so far, every earlier segment included \[s\].
     pub wall: f64,
+    /// CPU time (all threads) of the run so far, every earlier segment
+    /// included \[s\] (NaN where the platform does not report it).
+    pub cpu: f64,
     /// Solid snapshots written (`Part_NNNN`).
     pub outputs: u32,
     /// Entries of `Part.pvd`.
@@ -153,6 +156,7 @@ pub fn encode(r: &Restart) -> Vec<u8> {
     e.str(&r.case);
     e.f64(r.time);
     e.f64(r.wall);
+    e.f64(r.cpu);
     e.u32(r.outputs);
     put_pvd(&mut e, &r.pvd);
     e.u64(r.files.len() as u64);
@@ -249,6 +253,7 @@ pub fn decode(data: &[u8], file: &str) -> Result<Restart, CaseError> {
     let case = d.str("case name")?;
     let time = d.f64("time")?;
     let wall = d.f64("wall time")?;
+    let cpu = d.f64("CPU time")?;
     let outputs = d.u32("output count")?;
     let pvd = get_pvd(&mut d, "Part.pvd entries")?;
     let nfiles = d.u64("file count")?;
@@ -355,6 +360,7 @@ pub fn decode(data: &[u8], file: &str) -> Result<Restart, CaseError> {
         case,
         time,
         wall,
+        cpu,
         outputs,
         pvd,
         files,
@@ -363,12 +369,16 @@ pub fn decode(data: &[u8], file: &str) -> Result<Restart, CaseError> {
     })
 }
 
-/// The `restarted_from` line of `Run.summary` for a run continued from `r`
-/// at step `step` (solid or fluid steps).
-pub fn summary_line(r: &Restart, step: u64) -> String {
+/// The lines of `Run.summary` for a run continued from `r` at step `step`
+/// (solid or fluid steps) that ran `wall` and `cpu` seconds itself:
+/// `restarted_from` and the totals of every segment.
+pub fn summary_lines(r: &Restart, step: u64, wall: f64, cpu: Option<f64>) -> String {
     format!(
-        "restarted_from t {:e} step {step} (wall_s and the rates are this segment's; {:.3} s before it)\n",
-        r.time, r.wall
+        "restarted_from t {:e} step {step} (wall_s, cpu_s and the rates are this segment's; {:.3} s before it)\nwall_total_s {:.3}\ncpu_total_s {:.3}\n",
+        r.time,
+        r.wall,
+        r.wall + wall,
+        cpu.map(|c| r.cpu + c).unwrap_or(f64::NAN)
     )
 }
 
@@ -400,6 +410,7 @@ mod tests {
             case: "c".into(),
             time: 1.5e-3,
             wall: 2.0,
+            cpu: 3.5,
             outputs: 3,
             pvd: vec![(0.0, "vtk/Part_0000.vtu".into())],
             files: vec![("Run.csv".into(), 120)],

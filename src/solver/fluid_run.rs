@@ -475,6 +475,7 @@ pub fn run_fluid(
                 case: case.name.clone(),
                 time,
                 wall: wall0 + start.elapsed().as_secs_f64(),
+                cpu: resume.map(|r| r.cpu).unwrap_or(0.0) + cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a).unwrap_or(f64::NAN),
                 files: super::outputs::csv_lengths(out)?,
                 fluid: Some(FluidLoop {
                     state: b.state(),
@@ -516,10 +517,11 @@ pub fn run_fluid(
     let fl = fl.dyn_mut().view();
     outputs.finish()?;
     let wall = start.elapsed().as_secs_f64();
-    let cpu = match (cpu0, process_cpu_seconds()) {
-        (Some(a), Some(b)) => format!("{:.3}", b - a),
-        _ => "NaN".into(),
+    let cpu_used = match (cpu0, process_cpu_seconds()) {
+        (Some(a), Some(b)) => Some(b - a),
+        _ => None,
     };
+    let cpu = cpu_used.map(|c| format!("{c:.3}")).unwrap_or_else(|| "NaN".into());
     let ex = fl.excluded_counts();
     let text = format!(
         "status completed\ncase {}\nbackend {describe}\nparticles {}\nfluid_particles {nf}\nboundary_particles {}\nsteps {}\ntime {:e}\ndt_last {:e}\nwall_s {wall:.3}\ncpu_s {cpu}\nparticle_steps_per_s {:.4e}\nexcluded {} domain {} density {} nonfinite {}\n{}",
@@ -534,7 +536,9 @@ pub fn run_fluid(
         ex[0],
         ex[1],
         ex[2],
-        resume.map(|r| crate::io::restart::summary_line(r, steps0)).unwrap_or_default()
+        resume
+            .map(|r| crate::io::restart::summary_lines(r, steps0, wall, cpu_used))
+            .unwrap_or_default()
     );
     crate::io::write_atomic(&out.join("Run.summary"), text.as_bytes()).map_err(|e| format!("Run.summary: {e}"))?;
     log::info!("done: {} steps in {wall:.2} s", fl.steps);

@@ -578,8 +578,8 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
     let mut loaded = bc.tables(case, 0.0).loads.iter().any(|f| f[0] != 0.0 || f[1] != 0.0);
     let mut energy = EnergyWatch::default();
     let mut failures_at_output = 0usize;
-    // Wall time of the earlier segments of a restarted run.
-    let mut wall0 = 0.0;
+    // Wall and CPU time of the earlier segments of a restarted run.
+    let (mut wall0, mut cpu0) = (0.0, 0.0);
     if let (Some(s), Some(r)) = (resume_solid, resume) {
         solid.restore(&s.state)?;
         (t, step, next_out, next_probe) = (r.time, s.step, s.next_out, s.next_probe);
@@ -593,7 +593,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
         };
         (residual, best_residual, stale_checks) = (s.residual, s.best_residual, s.stale_checks);
         mu2_history = s.mu2_history.iter().copied().collect();
-        wall0 = r.wall;
+        (wall0, cpu0) = (r.wall, r.cpu);
     }
     let step0 = step;
     // The first pass of a restarted run starts right after the output of
@@ -708,6 +708,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
                 case: case.name.clone(),
                 time: t,
                 wall: wall0 + start.elapsed().as_secs_f64(),
+                cpu: cpu0 + cpu_start.zip(process_cpu_seconds()).map(|(a, b)| b - a).unwrap_or(f64::NAN),
                 outputs: writer.outputs,
                 pvd: writer.pvd().to_vec(),
                 files: super::outputs::csv_lengths(&opts.out_dir)?,
@@ -872,10 +873,11 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
         converged,
         residual,
     };
-    let cpu = match (cpu_start, process_cpu_seconds()) {
-        (Some(a), Some(b)) => format!("{:.3}", b - a),
-        _ => "NaN".to_string(),
+    let cpu_used = match (cpu_start, process_cpu_seconds()) {
+        (Some(a), Some(b)) => Some(b - a),
+        _ => None,
     };
+    let cpu = cpu_used.map(|c| format!("{c:.3}")).unwrap_or_else(|| "NaN".to_string());
     let text = format!(
         "status completed\ncase {}\nbackend {}\nparticles {}\nparticle_bonds {}\nsteps {}\ntime {:e}\ndt {:e}\nwall_s {:.3}\ncpu_s {cpu}\nparticle_steps_per_s {:.4e}\nbond_updates_per_s {:.4e}\nrelaxation {}\nresidual {:e}\nfailed_particles {}\nfirst_fracture {}\n{}",
         case.name,
@@ -899,7 +901,9 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
             Some((t, s, i)) => format!("t {t:e} step {s} particle {i}"),
             None => "none".to_string(),
         },
-        resume.map(|r| crate::io::restart::summary_line(r, step0)).unwrap_or_default()
+        resume
+            .map(|r| crate::io::restart::summary_lines(r, step0, wall, cpu_used))
+            .unwrap_or_default()
     );
     let text = match &fsi {
         Some(c) => text + &c.summary_lines(wall),

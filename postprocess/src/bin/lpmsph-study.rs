@@ -13,6 +13,8 @@
 //!
 //! Each run is `gencase CASE.xml OUT/runs/NAME --var dp=...` then
 //! `lpmsph-solver`, the binaries next to this one, as a user would run them.
+//! `--resume` goes on with a study that was stopped: finished runs are
+//! measured again, unfinished ones continue from their restart file.
 
 use clap::Parser;
 use lpmsph::case::{read_case, Reference};
@@ -57,6 +59,12 @@ struct Args {
     /// Run nothing: redraw the plots and orders from OUT/study.csv.
     #[arg(long)]
     replot: bool,
+    /// Go on with the study in OUT: a run that finished with the same
+    /// settings (case file, variables, Dp, backend, precision) is measured
+    /// again without running; one that stopped part-way continues from its
+    /// Restart.bin (`lpmsph-solver --restart`); the others run afresh.
+    #[arg(long, conflicts_with = "replot")]
+    resume: bool,
 }
 
 /// One run of the study.
@@ -383,6 +391,23 @@ fn read_rows(path: &Path, refs: &[Reference]) -> Result<Vec<Row>, String> {
     Ok(rows)
 }
 
+/// What decides a run's results: the case file's bytes, the variables, Dp,
+/// backend and precision (not the threads). Written to `study.args` in the
+/// run's directory; `--resume` reuses a run only when it matches.
+fn run_key(a: &Args, dp: f64, backend: &str, precision: &str) -> Result<String, String> {
+    let bytes = std::fs::read(&a.case).map_err(|e| format!("{}: {e}", a.case.display()))?;
+    // FNV-1a of the case file.
+    let hash = bytes
+        .iter()
+        .fold(0xcbf29ce484222325u64, |h, &b| (h ^ b as u64).wrapping_mul(0x100000001b3));
+    Ok(format!(
+        "case {} fnv1a {hash:016x}\n{}={dp:e}\nvars {}\nbackend {backend}\nprecision {precision}\n",
+        a.case.display(),
+        a.dp_var,
+        a.vars.join(" ")
+    ))
+}
+
 /// Runs every resolution, backend and precision.
 fn run_all(a: &Args, case_name: &str, refs: &[Reference], out: &Path) -> Result<Vec<Row>, String> {
     std::fs::create_dir_all(out.join("runs")).map_err(|e| format!("{}: {e}", out.display()))?;
@@ -403,20 +428,50 @@ fn run_all(a: &Args, case_name: &str, refs: &[Reference], out: &Path) -> Result<
                 }
                 let name = format!("dp{dp:e}_{backend}_{precision}");
                 let dir = out.join("runs").join(&name);
-                let mut g = Command::new(&gencase);
-                g.arg(&a.case)
-                    .arg(&dir)
-                    .arg("--quiet")
-                    .arg("--var")
-                    .arg(format!("{}={dp}", a.dp_var));
-                for v in &a.vars {
-                    g.arg("--var").arg(v);
+                let key = run_key(a, dp, backend, precision)?;
+                let key_file = dir.join("study.args");
+                let same = a.resume && std::fs::read_to_string(&key_file).ok().as_deref() == Some(key.as_str());
+                let finished = same && summary(&dir).is_ok_and(|s| summary_value(&s, "status").as_deref() == Some("completed"));
+                let restart = same && !finished && dir.join(lpmsph::io::restart::FILE_NAME).exists();
+                let gen = || -> Result<(), String> {
+                    let mut g = Command::new(&gencase);
+                    g.arg(&a.case)
+                        .arg(&dir)
+                        .arg("--quiet")
+                        .arg("--var")
+                        .arg(format!("{}={dp}", a.dp_var));
+                    for v in &a.vars {
+                        g.arg("--var").arg(v);
+                    }
+                    run_tool(&mut g, "gencase")?;
+                    std::fs::write(&key_file, &key).map_err(|e| format!("{}: {e}", key_file.display()))
+                };
+                if !finished && !restart {
+                    gen()?;
                 }
-                run_tool(&mut g, "gencase")?;
-                let mut s = Command::new(&solver);
-                s.arg(&dir)
-                    .args(["--quiet", "--backend", backend, "--precision", precision, "--threads"])
-                    .arg(a.threads.to_string());
+                let solve = |restart: bool| {
+                    let mut s = Command::new(&solver);
+                    s.arg(&dir)
+                        .args(["--quiet", "--backend", backend, "--precision", precision, "--threads"])
+                        .arg(a.threads.to_string());
+                    if restart {
+                        s.arg("--restart");
+                    }
+                    run_tool(&mut s, "lpmsph-solver")
+                };
+                let solved = if finished {
+                    lpmsph::say!("{name}: finished by an earlier study with the same settings: measured again");
+                    Ok(())
+                } else if restart {
+                    lpmsph::say!("{name}: continuing from its Restart.bin");
+                    solve(true).or_else(|e| {
+                        lpmsph::say!("{name}: the restart failed ({e}): running it afresh");
+                        gen()?;
+                        solve(false)
+                    })
+                } else {
+                    solve(false)
+                };
                 let mut row = Row {
                     dp,
                     backend: backend.clone(),
@@ -430,7 +485,7 @@ fn run_all(a: &Args, case_name: &str, refs: &[Reference], out: &Path) -> Result<
                     results: Vec::new(),
                     failed: None,
                 };
-                match run_tool(&mut s, "lpmsph-solver") {
+                match solved {
                     Err(e) => {
                         lpmsph::say!("{name}: the solver failed: {e}");
                         row.failed = Some(e);
@@ -443,8 +498,10 @@ fn run_all(a: &Args, case_name: &str, refs: &[Reference], out: &Path) -> Result<
                         let fluid_side = summary_value(&sm, "fluid_side_particles").and_then(|v| v.parse::<f64>().ok());
                         row.particles = fluid_side.unwrap_or_else(|| num(&sm, "particles")) as usize;
                         row.steps = num(&sm, "steps") as u64;
-                        row.wall = num(&sm, "wall_s");
-                        row.cpu = num(&sm, "cpu_s");
+                        // A continued run: the wall and CPU time of every segment.
+                        let total = |k: &str, seg: &str| summary_value(&sm, k).map(|_| num(&sm, k)).unwrap_or_else(|| num(&sm, seg));
+                        row.wall = total("wall_total_s", "wall_s");
+                        row.cpu = total("cpu_total_s", "cpu_s");
                         row.particle_steps = num(&sm, "particle_steps_per_s")
                             + if fluid_side.is_some() {
                                 num(&sm, "fluid_particle_steps_per_s")
