@@ -582,14 +582,14 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
         }
     }
 
-    fn checkpoint(&mut self) -> SolidCheckpoint {
+    fn checkpoint(&mut self, fields: &SolidFields) -> SolidCheckpoint {
         let f = |a: &Vec<[R; 2]>| a.iter().map(|x| [x[0].to_f64(), x[1].to_f64()]).collect();
         SolidCheckpoint {
-            u: f(&self.u),
+            u: fields.u.clone(),
             u_comp: f(&self.u_comp),
-            v: f(&self.v),
+            v: fields.v.clone(),
             acc: f(&self.acc),
-            intact: self.intact.clone(),
+            intact: fields.intact.clone(),
             adaptive_damping: self.adaptive_damping,
         }
     }

@@ -190,8 +190,10 @@ pub trait SolidBackend {
     fn set_state(&mut self, u: &[[f64; 2]], v: &[[f64; 2]]);
     /// The raw state, for checks.
     fn raw_state(&mut self) -> RawState;
-    /// The state a restart needs (see [`SolidCheckpoint`]).
-    fn checkpoint(&mut self) -> SolidCheckpoint;
+    /// The state a restart needs (see [`SolidCheckpoint`]); u, v and the
+    /// bond masks are those of `fields`, just read by [`Self::fields`] at
+    /// this state, the backend adds what the fields lack.
+    fn checkpoint(&mut self, fields: &SolidFields) -> SolidCheckpoint;
     /// Puts back the state of [`Self::checkpoint`]; `Err` when its particle
     /// count is not this backend's.
     fn restore(&mut self, c: &SolidCheckpoint) -> Result<(), String>;

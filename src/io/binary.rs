@@ -102,6 +102,19 @@ impl<'a> Decoder<'a> {
         let b = self.take(bytes, what)?;
         Ok(bytemuck::pod_collect_to_vec(b))
     }
+    /// Reads and checks the magic bytes and the version of a file of `kind`
+    /// (`magic_hint` goes into the bad-magic error, `version_hint` after the
+    /// version error).
+    pub fn header(&mut self, magic: &[u8; 8], version: u32, kind: &str, magic_hint: &str, version_hint: &str) -> Result<(), CaseError> {
+        if self.take(8, "magic")? != magic {
+            return Err(self.error(format!("not an lpmsph {kind} (bad magic bytes{magic_hint})")));
+        }
+        let v = self.u32("version")?;
+        if v != version {
+            return Err(self.error(format!("{kind} version {v}, this build reads version {version}{version_hint}")));
+        }
+        Ok(())
+    }
     /// Fails unless the whole input was consumed.
     pub fn finish(&self) -> Result<(), CaseError> {
         if self.pos != self.data.len() {

@@ -46,16 +46,13 @@ pub fn encode(all: &CaseParticles) -> Vec<u8> {
 /// Decodes the particles of a case; errors name the file and what is wrong.
 pub fn decode(data: &[u8], file: &str) -> Result<CaseParticles, CaseError> {
     let mut d = Decoder::new(data, file);
-    let magic = d.take(8, "magic")?;
-    if magic != MAGIC {
-        return Err(d.error("not an lpmsph particle file (bad magic bytes; expected a .lpm file written by gencase)".into()));
-    }
-    let version = d.u32("version")?;
-    if version != VERSION {
-        return Err(d.error(format!(
-            "particle file version {version}, this build reads version {VERSION}: rerun gencase"
-        )));
-    }
+    d.header(
+        MAGIC,
+        VERSION,
+        "particle file",
+        "; expected a .lpm file written by gencase",
+        ": rerun gencase",
+    )?;
     let dim = d.u32("dimension")?;
     let slots = d.u32("slots")?;
     if dim != 2 || slots as usize != SLOTS {

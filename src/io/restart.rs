@@ -243,13 +243,7 @@ pub fn encode(r: &Restart) -> Vec<u8> {
 /// Decodes a restart file (`file` names it in errors).
 pub fn decode(data: &[u8], file: &str) -> Result<Restart, CaseError> {
     let mut d = Decoder::new(data, file);
-    if d.take(8, "magic")? != MAGIC {
-        return Err(d.error("not an lpmsph restart file (bad magic bytes)".into()));
-    }
-    let version = d.u32("version")?;
-    if version != VERSION {
-        return Err(d.error(format!("restart file version {version}, this build reads version {VERSION}")));
-    }
+    d.header(MAGIC, VERSION, "restart file", "", "")?;
     let case = d.str("case name")?;
     let time = d.f64("time")?;
     let wall = d.f64("wall time")?;
@@ -367,6 +361,24 @@ pub fn decode(data: &[u8], file: &str) -> Result<Restart, CaseError> {
         solid,
         fluid,
     })
+}
+
+impl Restart {
+    /// The solid's loop, or an error naming the restart file of `dir`.
+    pub fn solid_loop(&self, dir: &Path) -> Result<&SolidLoop, String> {
+        self.solid.as_ref().ok_or_else(|| missing(dir, "solid"))
+    }
+    /// The fluid's loop, or an error naming the restart file of `dir`.
+    pub fn fluid_loop(&self, dir: &Path) -> Result<&FluidLoop, String> {
+        self.fluid.as_ref().ok_or_else(|| missing(dir, "fluid"))
+    }
+}
+
+fn missing(dir: &Path, what: &str) -> String {
+    format!(
+        "{}: the restart file holds no {what}, the case has one",
+        dir.join(FILE_NAME).display()
+    )
 }
 
 /// The lines of `Run.summary` for a run continued from `r` at step `step`

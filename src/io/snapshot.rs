@@ -46,13 +46,7 @@ pub fn encode(s: &Snapshot) -> Vec<u8> {
 /// Decodes a snapshot.
 pub fn decode(data: &[u8], file: &str) -> Result<Snapshot, CaseError> {
     let mut d = Decoder::new(data, file);
-    if d.take(8, "magic")? != MAGIC {
-        return Err(d.error("not an lpmsph snapshot (bad magic bytes)".into()));
-    }
-    let version = d.u32("version")?;
-    if version != VERSION {
-        return Err(d.error(format!("snapshot version {version}, this build reads version {VERSION}")));
-    }
+    d.header(MAGIC, VERSION, "snapshot", "", "")?;
     let index = d.u32("index")?;
     let time = d.f64("time")?;
     let step = d.u64("step")?;

@@ -29,7 +29,7 @@
 
 use super::fluid_run::{build, log_fluid, resolve, FluidOutputs, FluidResolved};
 use crate::backend::cpu_fluid::CpuFluid;
-use crate::backend::fluid::CoupledFluid;
+use crate::backend::fluid::{CoupledFluid, FluidState};
 use crate::backend::SolidBackend;
 use crate::case::{Case, FluidSetup};
 use crate::io::restart::{FluidLoop, Restart};
@@ -99,12 +99,7 @@ impl<F: CoupledFluid> Coupling<F> {
         let mut fluid = make(build(case, f, all, &r))?;
         let state = match resume {
             Some(rs) => {
-                let fl = rs.fluid.as_ref().ok_or_else(|| {
-                    format!(
-                        "{}: the restart file holds no fluid, the case has one",
-                        out.join(crate::io::restart::FILE_NAME).display()
-                    )
-                })?;
+                let fl = rs.fluid_loop(out)?;
                 fluid.restore(&fl.state, fl.counters)?;
                 Some((fl, rs.files.as_slice()))
             }
@@ -142,10 +137,7 @@ impl<F: CoupledFluid> Coupling<F> {
             dt: 0.0,
             cfl: f.constants.cfl,
             next_sync,
-            forces: state
-                .map(|s| s.0.forces.clone())
-                .filter(|f| f.len() == p.len())
-                .unwrap_or_else(|| vec![[0.0; 2]; p.len()]),
+            forces: state.map(|s| s.0.forces.clone()).unwrap_or_else(|| vec![[0.0; 2]; p.len()]),
             bodies,
             fsi_csv,
             row_interval: f.gauges.as_ref().map(|g| g.interval).unwrap_or(0.0),
@@ -155,27 +147,6 @@ impl<F: CoupledFluid> Coupling<F> {
             syncs,
             max_substeps,
         })
-    }
-
-    /// The fluid's part of a restart file, taken right after an output
-    /// (the fluid is then at the solid's time and owes it no impulse).
-    pub fn checkpoint(&mut self) -> FluidLoop {
-        let state = self.fluid.state();
-        FluidLoop {
-            state,
-            counters: (self.fluid.time(), self.fluid.steps(), self.fluid.last_dt()),
-            next_out: 0.0,
-            next_gauge: self.outputs.next_gauge(),
-            pvd: self.outputs.pvd().to_vec(),
-            coupling: [self.next_sync, self.syncs, self.max_substeps],
-            next_row: self.next_row,
-            forces: self.forces.clone(),
-        }
-    }
-
-    /// Flushes the CSV files (before their lengths go into a restart file).
-    pub fn flush(&mut self) -> Result<(), String> {
-        self.finish()
     }
 
     /// The solid step to use instead of the stable `dt`: the largest
@@ -298,11 +269,26 @@ impl<F: CoupledFluid> Coupling<F> {
         writeln!(self.fsi_csv, "{row}").map_err(|e| format!("{}: {e}", self.out.display()))
     }
 
-    /// The fluid's snapshot and gauges at an output (a synchronisation time).
-    pub fn output(&mut self, wall_time: f64) -> Result<(), String> {
+    /// The fluid's snapshot and gauges at an output (a synchronisation
+    /// time); returns the fluid's part of this output's restart file, from
+    /// the same read of the state (the fluid is then at the solid's time and
+    /// owes it no impulse).
+    pub fn output(&mut self, wall_time: f64) -> Result<FluidLoop, String> {
         let view = self.fluid.view();
         self.outputs.gauges(&view, true)?;
-        self.outputs.snapshot(&view, wall_time)
+        self.outputs.snapshot(&view, wall_time)?;
+        let (state, counters) = (FluidState::of_cpu(&view), (view.time, view.steps, view.last_dt));
+        drop(view);
+        Ok(FluidLoop {
+            state,
+            counters,
+            next_out: 0.0,
+            next_gauge: self.outputs.next_gauge(),
+            pvd: self.outputs.pvd().to_vec(),
+            coupling: [self.next_sync, self.syncs, self.max_substeps],
+            next_row: self.next_row,
+            forces: self.forces.clone(),
+        })
     }
 
     /// Flushes the fluid's CSV files.

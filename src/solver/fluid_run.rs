@@ -7,7 +7,7 @@
 use super::run::BackendChoice;
 use super::run::{process_cpu_seconds, RunOptions, RunSummary};
 use crate::backend::cpu_fluid::{CpuFluid, FluidKind, FluidSettings};
-use crate::backend::fluid::FluidBackend;
+use crate::backend::fluid::{FluidBackend, FluidState};
 use crate::backend::gpu::fluid::GpuFluid;
 use crate::case::fluid::Gauge;
 use crate::case::{Case, FluidSetup};
@@ -401,15 +401,7 @@ pub fn run_fluid(
     resume: Option<&Restart>,
 ) -> Result<RunSummary, String> {
     let resume_fluid = match resume {
-        Some(r) => Some((
-            r.fluid.as_ref().ok_or_else(|| {
-                format!(
-                    "{}: the restart file holds no fluid, the case has one",
-                    opts.out_dir.join(crate::io::restart::FILE_NAME).display()
-                )
-            })?,
-            r.files.as_slice(),
-        )),
+        Some(r) => Some((r.fluid_loop(&opts.out_dir)?, r.files.as_slice())),
         None => None,
     };
     let r = resolve(case, f, all)?;
@@ -465,29 +457,28 @@ pub fn run_fluid(
                 while next_out <= time + eps {
                     next_out += case.exec.time_out;
                 }
-            }
-        }
-        if output_due {
-            // The checkpoint of this output.
-            outputs.finish()?;
-            let b = fl.dyn_mut();
-            let restart = Restart {
-                case: case.name.clone(),
-                time,
-                wall: wall0 + start.elapsed().as_secs_f64(),
-                cpu: resume.map(|r| r.cpu).unwrap_or(0.0) + cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a).unwrap_or(f64::NAN),
-                files: super::outputs::csv_lengths(out)?,
-                fluid: Some(FluidLoop {
-                    state: b.state(),
-                    counters: (b.time(), b.steps(), b.last_dt()),
-                    next_out,
-                    next_gauge: outputs.next_gauge(),
-                    pvd: outputs.pvd().to_vec(),
+                // The restart file of this output, from the same read of the state.
+                let (state, counters) = (FluidState::of_cpu(&view), (view.time, view.steps, view.last_dt));
+                drop(view);
+                outputs.finish()?;
+                let restart = Restart {
+                    case: case.name.clone(),
+                    time,
+                    wall: wall0 + start.elapsed().as_secs_f64(),
+                    cpu: resume.map(|r| r.cpu).unwrap_or(0.0) + cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a).unwrap_or(f64::NAN),
+                    files: super::outputs::csv_lengths(out)?,
+                    fluid: Some(FluidLoop {
+                        state,
+                        counters,
+                        next_out,
+                        next_gauge: outputs.next_gauge(),
+                        pvd: outputs.pvd().to_vec(),
+                        ..Default::default()
+                    }),
                     ..Default::default()
-                }),
-                ..Default::default()
-            };
-            crate::io::restart::write(out, &restart)?;
+                };
+                crate::io::restart::write(out, &restart)?;
+            }
         }
         if finished {
             break;

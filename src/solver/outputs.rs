@@ -46,10 +46,9 @@ pub fn open_csv(dir: &Path, name: &str, resume: Resume) -> Result<(BufWriter<Fil
             path.display()
         ));
     }
-    let f = std::fs::OpenOptions::new().write(true).open(&path).map_err(err)?;
+    let mut f = std::fs::OpenOptions::new().write(true).open(&path).map_err(err)?;
     f.set_len(len).map_err(err)?;
-    drop(f);
-    let f = std::fs::OpenOptions::new().append(true).open(&path).map_err(err)?;
+    std::io::Seek::seek(&mut f, std::io::SeekFrom::End(0)).map_err(err)?;
     Ok((BufWriter::new(f), false))
 }
 

@@ -306,9 +306,9 @@ fn check_restart(case: &Case, all: &crate::model::walls::CaseParticles, opts: &R
         ));
     }
     if let Some(s) = &r.solid {
-        let want = match (opts.backend, opts.precision) {
-            (_, Precision::F64) => "f64",
-            _ => "f32",
+        let want = match opts.precision {
+            Precision::F64 => "f64",
+            Precision::F32 => "f32",
         };
         if s.precision != want {
             return Err(format!(
@@ -316,6 +316,16 @@ fn check_restart(case: &Case, all: &crate::model::walls::CaseParticles, opts: &R
                 file.display(),
                 s.precision,
                 s.precision
+            ));
+        }
+    }
+    if let (Some(s), Some(f)) = (&r.solid, &r.fluid) {
+        if f.forces.len() != s.state.u.len() {
+            return Err(format!(
+                "{}: {} hydrodynamic forces for {} solid particles: the file is corrupt",
+                file.display(),
+                f.forces.len(),
+                s.state.u.len()
             ));
         }
     }
@@ -367,15 +377,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
     coupling: Option<&dyn Fn() -> Result<Option<Coupling<F>>, String>>,
     resume: Option<&Restart>,
 ) -> Result<RunSummary, String> {
-    let resume_solid = match resume {
-        Some(r) => Some(r.solid.as_ref().ok_or_else(|| {
-            format!(
-                "{}: the restart file holds no solid, the case has one",
-                opts.out_dir.join(crate::io::restart::FILE_NAME).display()
-            )
-        })?),
-        None => None,
-    };
+    let resume_solid = resume.map(|r| r.solid_loop(&opts.out_dir)).transpose()?;
     let plan = StagePlan::for_case(case);
     let (mut dt, dt_crit) = time_step(case);
     // The fluid of a coupled case; its step may shorten the solid's.
@@ -613,7 +615,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
                 next_probe += probe_interval;
             }
         }
-        if let Some(rw) = reactions.as_mut().filter(|_| !skip) {
+        if let Some(rw) = reactions.as_mut() {
             if probe_due || output_due {
                 let rows: Vec<[f64; 2]> = reaction_bcs
                     .iter()
@@ -642,6 +644,9 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
             let t_fields = Instant::now();
             let (fields, energies) = solid.fields();
             log::debug!("fields computed in {:.3} s", t_fields.elapsed().as_secs_f64());
+            // The solid's part of this output's restart file (u, v and the
+            // bond masks from the fields just read).
+            let solid_checkpoint = solid.checkpoint(&fields);
             // Energy may only grow through work: loads, gravity, imposed
             // velocities; failures (a broken bond with T < 0 can release
             // non-local energy) also reset the reference.
@@ -684,9 +689,10 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
             while next_out <= t + eps {
                 next_out += case.exec.time_out;
             }
-            if let Some(c) = fsi.as_mut() {
-                c.output(wall0 + start.elapsed().as_secs_f64())?;
-            }
+            let fluid = match fsi.as_mut() {
+                Some(c) => Some(c.output(wall0 + start.elapsed().as_secs_f64())?),
+                None => None,
+            };
             // The checkpoint of this output: everything the loop needs to
             // go on from here, and the length of every CSV.
             let t_checkpoint = Instant::now();
@@ -697,13 +703,9 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
                 rw.flush()?;
             }
             fracture_log.flush()?;
-            let fluid = match fsi.as_mut() {
-                Some(c) => {
-                    c.flush()?;
-                    Some(c.checkpoint())
-                }
-                None => None,
-            };
+            if let Some(c) = fsi.as_mut() {
+                c.finish()?;
+            }
             let restart = Restart {
                 case: case.name.clone(),
                 time: t,
@@ -729,7 +731,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
                     best_residual,
                     stale_checks,
                     mu2_history: mu2_history.iter().copied().collect(),
-                    state: solid.checkpoint(),
+                    state: solid_checkpoint,
                 }),
                 fluid,
             };

@@ -927,8 +927,8 @@ impl SolidBackend for GpuSolid {
         }
     }
 
-    fn checkpoint(&mut self) -> SolidCheckpoint {
-        let b = self.read(&[binding::U, binding::U_COMP, binding::V, binding::ACC, binding::INTACT]);
+    fn checkpoint(&mut self, fields: &SolidFields) -> SolidCheckpoint {
+        let b = self.read(&[binding::U_COMP, binding::ACC]);
         let adaptive_damping = if self.adaptive_started {
             let state = self.buf(binding::STATE).clone();
             let s = self.submit(&[(&state, 0, 4)]);
@@ -937,11 +937,11 @@ impl SolidBackend for GpuSolid {
             None
         };
         SolidCheckpoint {
-            u: vec2s(&b[0]),
-            u_comp: vec2s(&b[1]),
-            v: vec2s(&b[2]),
-            acc: vec2s(&b[3]),
-            intact: bytemuck::cast_slice::<u8, u32>(&b[4]).to_vec(),
+            u: fields.u.clone(),
+            u_comp: vec2s(&b[0]),
+            v: fields.v.clone(),
+            acc: vec2s(&b[1]),
+            intact: fields.intact.clone(),
             adaptive_damping,
         }
     }
