@@ -92,7 +92,7 @@ fn write_cells(
         }),
     };
     let file = vtk
-        .try_into_xml_format(Compressor::ZLib, 1)
+        .try_into_xml_format(Compressor::ZLib, 2)
         .map_err(|e| format!("{}: VTK encoding failed: {e}", path.display()))?;
     let tmp = path.with_extension("vtu.tmp");
     let done = file
