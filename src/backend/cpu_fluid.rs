@@ -160,6 +160,19 @@ impl Cells {
             }
         }
     }
+
+    /// Calls `f(j)` for every particle of the 3 x 3 cells around `p` closer
+    /// to it than `sqrt(r2max)` (positions `pos`): the pair terms' own
+    /// support test, done before their particle data are gathered.
+    #[inline]
+    fn for_within(&self, pos: &[[f64; 2]], p: [f64; 2], r2max: f64, mut f: impl FnMut(usize)) {
+        self.for_near(p, |j| {
+            let d = [p[0] - pos[j][0], p[1] - pos[j][1]];
+            if d[0] * d[0] + d[1] * d[1] < r2max {
+                f(j);
+            }
+        });
+    }
 }
 
 /// Smagorinsky constant and Blin's CI of the SPS model (DualSPHysics).
@@ -368,11 +381,12 @@ impl CpuFluid {
             return ([0.0; 2], 0.0, 0.0);
         }
         let c = &self.set.sph;
+        let sup2 = c.kernel.support() * c.kernel.support();
         let si = self.side(i);
         let (mut a, mut drho, mut vdt) = ([0.0f64; 2], 0.0f64, 0.0f64);
         if self.kind[i] != FluidKind::Fluid {
             // A boundary or a solid dummy: continuity with the fluid neighbours.
-            self.cells.for_near(si.pos, |j| {
+            self.cells.for_within(&self.pos, si.pos, sup2, |j| {
                 if j == i || self.kind[j] != FluidKind::Fluid {
                     return;
                 }
@@ -382,7 +396,7 @@ impl CpuFluid {
             });
             return ([0.0; 2], drho, 0.0);
         }
-        self.cells.for_near(si.pos, |j| {
+        self.cells.for_within(&self.pos, si.pos, sup2, |j| {
             if j == i {
                 return;
             }
@@ -405,7 +419,8 @@ impl CpuFluid {
         if self.kind[k] != FluidKind::Solid {
             return f;
         }
-        self.cells.for_near(self.pos[k], |i| {
+        let sup2 = self.set.sph.kernel.support() * self.set.sph.kernel.support();
+        self.cells.for_within(&self.pos, self.pos[k], sup2, |i| {
             if self.kind[i] != FluidKind::Fluid || !self.is_active(i) {
                 return;
             }
