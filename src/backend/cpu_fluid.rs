@@ -325,7 +325,7 @@ impl CpuFluid {
             // SPS part of Eq. 17: m_j (tau_i/rho_i^2 + tau_j/rho_j^2) . grad W,
             // with tau stored as tau / rho.
             let d = [si.pos[0] - sj.pos[0], si.pos[1] - sj.pos[1]];
-            let f = c.kernel.f((d[0] * d[0] + d[1] * d[1]).sqrt());
+            let f = t.f;
             let (ti, tj) = (tau[i], tau[j]);
             let s = |k: usize| ti[k] / si.rho + tj[k] / sj.rho;
             a[0] += sj.mass * (s(0) * d[0] + s(2) * d[1]) * f;
@@ -344,7 +344,10 @@ impl CpuFluid {
         let delta = self.set.dp;
         let (pi, vi) = (self.pos[i], self.vel[i]);
         let mut g = [[0.0f64; 2]; 2];
-        self.cells.for_near(pi, |j| {
+        // The support test below is on r; the wider test on r^2 only skips
+        // the particles it would reject (the margin covers r^2's rounding).
+        let sup2 = c.kernel.support() * c.kernel.support() * (1.0 + 1e-12);
+        self.cells.for_within(&self.pos, pi, sup2, |j| {
             if j == i {
                 return;
             }

@@ -207,6 +207,9 @@ pub struct PairTerms {
     pub drho: f64,
     /// |h v_ij . r_ij / (r^2 + eta^2)| (for the viscous time step) \[m/s\].
     pub visc_dt: f64,
+    /// The kernel's gradient factor F(r_ij) (grad_i W = F r_ij) of the pair,
+    /// for terms the backend adds (the SPS stresses).
+    pub f: f64,
 }
 
 /// One particle's state as the pair terms need it.
@@ -258,7 +261,7 @@ pub fn pair(c: &SphConstants, i: &Side, j: &Side, fluid_i: bool, fluid_j: bool) 
     let dvdr = dv[0] * d[0] + dv[1] * d[1];
     let eta2 = 0.01 * h * h;
     let vj = j.mass / j.rho;
-    let mut t = PairTerms::default();
+    let mut t = PairTerms { f, ..PairTerms::default() };
     // Continuity: rho_i V_j v_ij . grad W (boundaries take fluid neighbours only).
     if fluid_i || fluid_j {
         t.drho = i.rho * vj * dvdr * f;
