@@ -125,8 +125,10 @@ impl Cells {
     }
 
     fn cell_xy(&self, p: [f64; 2]) -> Option<(usize, usize)> {
-        let x = ((p[0] - self.origin[0]) / self.size).floor();
-        let z = ((p[1] - self.origin[1]) / self.size).floor();
+        let x = (p[0] - self.origin[0]) / self.size;
+        let z = (p[1] - self.origin[1]) / self.size;
+        // For x >= 0 the cast truncates as floor would (without a libm call
+        // on targets without SSE4.1); NaN fails the test.
         if x >= 0.0 && z >= 0.0 && (x as usize) < self.n[0] && (z as usize) < self.n[1] {
             Some((x as usize, z as usize))
         } else {
@@ -314,7 +316,7 @@ impl CpuFluid {
     /// Acceleration of fluid particle `i` due to particle `j` (pressure,
     /// viscosity and, with `tau`, the SPS stresses), its density rate and
     /// its viscous dt term; `None` beyond the support.
-    #[inline]
+    #[inline(always)]
     fn pair_of(&self, i: usize, si: &Side, j: usize, tau: Option<&[[f64; 3]]>) -> Option<([f64; 2], f64, f64)> {
         let c = &self.set.sph;
         let sj = self.partner(j, si.mass);

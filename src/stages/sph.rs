@@ -36,6 +36,9 @@ pub struct Kernel {
     pub ad: f64,
     /// Tensile-correction reference 1 / W(dp) (cubic only, else 0).
     pub inv_w_dp: f64,
+    /// The constant factor of F: -5 aD / h^2 (Wendland) or aD / h^2
+    /// (cubic, q <= 1), computed once with the arithmetic F had per call.
+    pub f_coef: f64,
 }
 
 impl Kernel {
@@ -46,11 +49,16 @@ impl Kernel {
             KernelKind::Wendland => 7.0 / (4.0 * pi * h * h),
             KernelKind::Cubic => 10.0 / (7.0 * pi * h * h),
         };
+        let f_coef = match kind {
+            KernelKind::Wendland => -5.0 * ad / (h * h),
+            KernelKind::Cubic => ad / (h * h),
+        };
         let mut k = Self {
             kind,
             h,
             ad,
             inv_w_dp: 0.0,
+            f_coef,
         };
         if kind == KernelKind::Cubic {
             k.inv_w_dp = 1.0 / k.w(dp);
@@ -98,14 +106,14 @@ impl Kernel {
                     0.0
                 } else {
                     let a = 1.0 - 0.5 * q;
-                    -5.0 * self.ad / (h * h) * a * a * a
+                    self.f_coef * a * a * a
                 }
             }
             KernelKind::Cubic => {
                 if q >= 2.0 {
                     0.0
                 } else if q <= 1.0 {
-                    self.ad / (h * h) * (-3.0 + 2.25 * q)
+                    self.f_coef * (-3.0 + 2.25 * q)
                 } else {
                     let a = 2.0 - q;
                     -0.75 * self.ad * a * a / (h * h * q)
@@ -247,6 +255,7 @@ pub struct SphConstants {
 /// Pair terms of particle i from neighbour j (`fluid_j`: j is a fluid
 /// particle; `fluid_i`: i is). The continuity term is for any i; the
 /// acceleration is only used for fluid i. Returns None outside the support.
+#[inline(always)]
 pub fn pair(c: &SphConstants, i: &Side, j: &Side, fluid_i: bool, fluid_j: bool) -> Option<PairTerms> {
     let d = [i.pos[0] - j.pos[0], i.pos[1] - j.pos[1]];
     let r2 = d[0] * d[0] + d[1] * d[1];
