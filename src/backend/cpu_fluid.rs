@@ -106,6 +106,8 @@ pub struct CpuFluid {
 struct Cells {
     origin: [f64; 2],
     size: f64,
+    /// size^2 (1 + 1e-12): the squared reach of [`Self::for_in_support`].
+    reach2: f64,
     n: [usize; 2],
     /// Particles of cell c: order[start[c]..start[c + 1]].
     start: Vec<u32>,
@@ -118,6 +120,7 @@ impl Cells {
         Self {
             origin: domain.0,
             size,
+            reach2: size * size * (1.0 + 1e-12),
             n,
             start: vec![0; n[0] * n[1] + 1],
             order: Vec::new(),
@@ -163,14 +166,17 @@ impl Cells {
         }
     }
 
-    /// Calls `f(j)` for every particle of the 3 x 3 cells around `p` closer
-    /// to it than `sqrt(r2max)` (positions `pos`): the pair terms' own
-    /// support test, done before their particle data are gathered.
+    /// Calls `f(j)` for the particles of the 3 x 3 cells around `p`
+    /// (positions `pos`) that may lie within the kernel support, the cell
+    /// size: a test on the positions alone, before a neighbour's state is
+    /// gathered. Its margin of 1e-12 on r^2 only lets through pairs that the
+    /// pair terms' own support tests (on r^2 or on r) then reject, so they
+    /// still decide, bit for bit.
     #[inline]
-    fn for_within(&self, pos: &[[f64; 2]], p: [f64; 2], r2max: f64, mut f: impl FnMut(usize)) {
+    fn for_in_support(&self, pos: &[[f64; 2]], p: [f64; 2], mut f: impl FnMut(usize)) {
         self.for_near(p, |j| {
             let d = [p[0] - pos[j][0], p[1] - pos[j][1]];
-            if d[0] * d[0] + d[1] * d[1] < r2max {
+            if d[0] * d[0] + d[1] * d[1] < self.reach2 {
                 f(j);
             }
         });
@@ -346,10 +352,7 @@ impl CpuFluid {
         let delta = self.set.dp;
         let (pi, vi) = (self.pos[i], self.vel[i]);
         let mut g = [[0.0f64; 2]; 2];
-        // The support test below is on r; the wider test on r^2 only skips
-        // the particles it would reject (the margin covers r^2's rounding).
-        let sup2 = c.kernel.support() * c.kernel.support() * (1.0 + 1e-12);
-        self.cells.for_within(&self.pos, pi, sup2, |j| {
+        self.cells.for_in_support(&self.pos, pi, |j| {
             if j == i {
                 return;
             }
@@ -386,12 +389,11 @@ impl CpuFluid {
             return ([0.0; 2], 0.0, 0.0);
         }
         let c = &self.set.sph;
-        let sup2 = c.kernel.support() * c.kernel.support();
         let si = self.side(i);
         let (mut a, mut drho, mut vdt) = ([0.0f64; 2], 0.0f64, 0.0f64);
         if self.kind[i] != FluidKind::Fluid {
             // A boundary or a solid dummy: continuity with the fluid neighbours.
-            self.cells.for_within(&self.pos, si.pos, sup2, |j| {
+            self.cells.for_in_support(&self.pos, si.pos, |j| {
                 if j == i || self.kind[j] != FluidKind::Fluid {
                     return;
                 }
@@ -401,7 +403,7 @@ impl CpuFluid {
             });
             return ([0.0; 2], drho, 0.0);
         }
-        self.cells.for_within(&self.pos, si.pos, sup2, |j| {
+        self.cells.for_in_support(&self.pos, si.pos, |j| {
             if j == i {
                 return;
             }
@@ -424,8 +426,7 @@ impl CpuFluid {
         if self.kind[k] != FluidKind::Solid {
             return f;
         }
-        let sup2 = self.set.sph.kernel.support() * self.set.sph.kernel.support();
-        self.cells.for_within(&self.pos, self.pos[k], sup2, |i| {
+        self.cells.for_in_support(&self.pos, self.pos[k], |i| {
             if self.kind[i] != FluidKind::Fluid || !self.is_active(i) {
                 return;
             }
