@@ -121,13 +121,7 @@ fn shaken(mut s: Scene, seed: u64) -> (Scene, Vec<[f64; 2]>) {
 fn cpu_interaction(s: &Scene, vel: &[[f64; 2]], sps_term: bool) -> (Vec<[f64; 4]>, Vec<[f64; 3]>) {
     let c = &s.set.sph;
     let n = s.pos.len();
-    let side = |i: usize| Side {
-        pos: s.pos[i],
-        vel: vel[i],
-        rho: s.rho[i],
-        p: c.eos.pressure(s.rho[i]),
-        mass: s.mass[i],
-    };
+    let side = |i: usize| Side::new(s.pos[i], vel[i], s.rho[i], c.eos.pressure(s.rho[i]), s.mass[i]);
     let fluid = |i: usize| s.kind[i] == FluidKind::Fluid;
     let sps = matches!(c.viscosity, Viscosity::LaminarSps(_));
     let tau: Vec<[f64; 3]> = (0..n)

@@ -81,10 +81,13 @@ pub struct CpuFluid {
     acc: Vec<[f64; 2]>,
     drho: Vec<f64>,
     visc_dt: Vec<f64>,
-    /// SPS stress tau / rho per particle (xx, zz, xz) of the last interaction.
+    /// SPS stress per particle (xx, zz, xz) of the last interaction, stored
+    /// as tau / rho^2 (the form in which the momentum equation takes it).
     tau: Vec<[f64; 3]>,
     /// Pressure of each particle at the last interaction.
     pressure: Vec<f64>,
+    /// Volume m / rho of each particle at the last interaction.
+    vol: Vec<f64>,
     /// Impulse of the fluid on each particle since the last
     /// [`CpuFluid::take_impulse`] \[N s per metre of thickness\] (solid dummies only).
     impulse: Vec<[f64; 2]>,
@@ -219,6 +222,7 @@ impl CpuFluid {
             visc_dt: vec![0.0; n],
             tau: vec![[0.0; 3]; n],
             pressure: vec![0.0; n],
+            vol: vec![0.0; n],
             impulse: vec![[0.0; 2]; n],
             start: (Vec::new(), Vec::new(), Vec::new()),
             time: 0.0,
@@ -305,6 +309,7 @@ impl CpuFluid {
             rho: self.rho[i],
             p: self.pressure[i],
             mass: self.mass[i],
+            vol: self.vol[i],
         }
     }
 
@@ -315,6 +320,7 @@ impl CpuFluid {
         let mut s = self.side(j);
         if self.kind[j] == FluidKind::Solid {
             s.mass = m_i;
+            s.vol = m_i / s.rho;
         }
         s
     }
@@ -331,11 +337,11 @@ impl CpuFluid {
         let mut a = t.acc;
         if let Some(tau) = tau {
             // SPS part of Eq. 17: m_j (tau_i/rho_i^2 + tau_j/rho_j^2) . grad W,
-            // with tau stored as tau / rho.
+            // with tau stored as tau / rho^2.
             let d = [si.pos[0] - sj.pos[0], si.pos[1] - sj.pos[1]];
             let f = t.f;
             let (ti, tj) = (tau[i], tau[j]);
-            let s = |k: usize| ti[k] / si.rho + tj[k] / sj.rho;
+            let s = |k: usize| ti[k] + tj[k];
             a[0] += sj.mass * (s(0) * d[0] + s(2) * d[1]) * f;
             a[1] += sj.mass * (s(2) * d[0] + s(1) * d[1]) * f;
         }
@@ -362,12 +368,11 @@ impl CpuFluid {
                 return;
             }
             let f = c.kernel.f(r);
-            let mj = if self.kind[j] == FluidKind::Solid {
-                self.mass[i]
+            let vj = if self.kind[j] == FluidKind::Solid {
+                self.mass[i] / self.rho[j]
             } else {
-                self.mass[j]
+                self.vol[j]
             };
-            let vj = mj / self.rho[j];
             let dv = [vi[0] - self.vel[j][0], vi[1] - self.vel[j][1]];
             for a in 0..2 {
                 for b in 0..2 {
@@ -445,21 +450,24 @@ impl CpuFluid {
         let excluded = &self.excluded;
         self.cells.build(&self.pos, |i| excluded[i].is_none());
         let eos = self.set.sph.eos;
-        let mut pressure = std::mem::take(&mut self.pressure);
+        let (mut pressure, mut vol) = (std::mem::take(&mut self.pressure), std::mem::take(&mut self.vol));
         pressure
             .par_iter_mut()
-            .zip(&self.rho)
+            .zip(vol.par_iter_mut())
+            .zip(self.rho.par_iter().zip(&self.mass))
             .with_min_len(1024)
-            .for_each(|(p, &r)| *p = eos.pressure(r));
-        self.pressure = pressure;
+            .for_each(|((p, v), (&r, &m))| (*p, *v) = (eos.pressure(r), m / r));
+        (self.pressure, self.vol) = (pressure, vol);
         let sps = matches!(self.set.sph.viscosity, Viscosity::LaminarSps(_));
         let mut tau = std::mem::take(&mut self.tau);
         if sps {
             let this = &*self;
-            tau.par_iter_mut()
-                .enumerate()
-                .with_min_len(256)
-                .for_each(|(i, t)| *t = this.sps_tau(i));
+            tau.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, t)| {
+                // tau / rho^2 from tau / rho: the division the pairs did.
+                let s = this.sps_tau(i);
+                let r = this.rho[i];
+                *t = if s == [0.0; 3] { s } else { [s[0] / r, s[1] / r, s[2] / r] };
+            });
         }
         let (mut acc, mut drho, mut vdt) = (
             std::mem::take(&mut self.acc),

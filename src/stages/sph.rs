@@ -32,6 +32,8 @@ pub struct Kernel {
     pub kind: KernelKind,
     /// Smoothing length h \[m\].
     pub h: f64,
+    /// 1 / h \[1/m\] (q = r / h as a product in the pair loops).
+    pub inv_h: f64,
     /// Normalisation aD \[1/m^2\].
     pub ad: f64,
     /// Tensile-correction reference 1 / W(dp) (cubic only, else 0).
@@ -56,6 +58,7 @@ impl Kernel {
         let mut k = Self {
             kind,
             h,
+            inv_h: 1.0 / h,
             ad,
             inv_w_dp: 0.0,
             f_coef,
@@ -73,7 +76,7 @@ impl Kernel {
 
     /// W(r).
     pub fn w(&self, r: f64) -> f64 {
-        let q = r / self.h;
+        let q = r * self.inv_h;
         match self.kind {
             KernelKind::Wendland => {
                 if q >= 2.0 {
@@ -99,7 +102,7 @@ impl Kernel {
     /// F(r) = (1/r) dW/dr (negative inside the support, 0 outside).
     pub fn f(&self, r: f64) -> f64 {
         let h = self.h;
-        let q = r / h;
+        let q = r * self.inv_h;
         match self.kind {
             KernelKind::Wendland => {
                 if q >= 2.0 {
@@ -134,16 +137,24 @@ pub struct Tait {
     pub c0: f64,
     /// B = c0^2 rho0 / gamma \[Pa\].
     pub b: f64,
+    /// 1 / gamma.
+    pub inv_gamma: f64,
+    /// rho0 / B \[s^2/m^2\] (the hydrostatic density ratio rho0 g dz / B
+    /// as a product in the pair loops).
+    pub rho0_over_b: f64,
 }
 
 impl Tait {
     /// The equation of state for rho0, gamma and c0.
     pub fn new(rho0: f64, gamma: f64, c0: f64) -> Self {
+        let b = c0 * c0 * rho0 / gamma;
         Self {
             rho0,
             gamma,
             c0,
-            b: c0 * c0 * rho0 / gamma,
+            b,
+            inv_gamma: 1.0 / gamma,
+            rho0_over_b: rho0 / b,
         }
     }
 
@@ -178,7 +189,7 @@ impl Tait {
 #[inline]
 pub fn hydrostatic_ratio_minus_one(x: f64, a: f64) -> f64 {
     if x.abs() < 1e-3 {
-        a * x * (1.0 + (a - 1.0) * x / 2.0 * (1.0 + (a - 2.0) * x / 3.0 * (1.0 + (a - 3.0) * x / 4.0)))
+        a * x * (1.0 + (a - 1.0) * x * 0.5 * (1.0 + (a - 2.0) * x * (1.0 / 3.0) * (1.0 + (a - 3.0) * x * 0.25)))
     } else {
         (1.0 + x).powf(a) - 1.0
     }
@@ -233,6 +244,23 @@ pub struct Side {
     pub p: f64,
     /// Mass.
     pub mass: f64,
+    /// Volume mass / rho (computed once per particle and interaction by
+    /// the backend: the same value as dividing in every pair).
+    pub vol: f64,
+}
+
+impl Side {
+    /// A particle's state, its volume computed from its mass and density.
+    pub fn new(pos: [f64; 2], vel: [f64; 2], rho: f64, p: f64, mass: f64) -> Self {
+        Self {
+            pos,
+            vel,
+            rho,
+            p,
+            mass,
+            vol: mass / rho,
+        }
+    }
 }
 
 /// Constants of the pair terms.
@@ -269,7 +297,9 @@ pub fn pair(c: &SphConstants, i: &Side, j: &Side, fluid_i: bool, fluid_j: bool) 
     let dv = [i.vel[0] - j.vel[0], i.vel[1] - j.vel[1]];
     let dvdr = dv[0] * d[0] + dv[1] * d[1];
     let eta2 = 0.01 * h * h;
-    let vj = j.mass / j.rho;
+    // One reciprocal for the diffusion and viscous terms.
+    let inv_r2eta2 = 1.0 / (r2 + eta2);
+    let vj = j.vol;
     let mut t = PairTerms { f, ..PairTerms::default() };
     // Continuity: rho_i V_j v_ij . grad W (boundaries take fluid neighbours only).
     if fluid_i || fluid_j {
@@ -279,11 +309,11 @@ pub fn pair(c: &SphConstants, i: &Side, j: &Side, fluid_i: bool, fluid_j: bool) 
         let grad_r2 = f * r2; // r_ij . grad_i W
         let delta_term = match c.diffusion {
             DensityDiffusion::None => 0.0,
-            DensityDiffusion::Molteni(delta) => 2.0 * delta * h * c.eos.c0 * (i.rho - j.rho) * vj * grad_r2 / (r2 + eta2),
+            DensityDiffusion::Molteni(delta) => 2.0 * delta * h * c.eos.c0 * (i.rho - j.rho) * vj * grad_r2 * inv_r2eta2,
             DensityDiffusion::Fourtakas(delta) => {
                 let e = &c.eos;
-                let rho_h = e.rho0 * hydrostatic_ratio_minus_one(e.rho0 * c.g * (i.pos[1] - j.pos[1]) / e.b, 1.0 / e.gamma);
-                2.0 * delta * h * e.c0 * ((i.rho - j.rho) + rho_h) * vj * grad_r2 / (r2 + eta2)
+                let rho_h = e.rho0 * hydrostatic_ratio_minus_one(c.g * e.rho0_over_b * (i.pos[1] - j.pos[1]), e.inv_gamma);
+                2.0 * delta * h * e.c0 * ((i.rho - j.rho) + rho_h) * vj * grad_r2 * inv_r2eta2
             }
         };
         t.drho += delta_term;
@@ -299,7 +329,7 @@ pub fn pair(c: &SphConstants, i: &Side, j: &Side, fluid_i: bool, fluid_j: bool) 
         pterm += (tens(i) + tens(j)) * fab;
     }
     let mut a = -j.mass * pterm * f;
-    let mu = h * dvdr / (r2 + eta2);
+    let mu = h * dvdr * inv_r2eta2;
     t.visc_dt = mu.abs();
     match c.viscosity {
         Viscosity::Artificial(alpha) => {
@@ -313,7 +343,7 @@ pub fn pair(c: &SphConstants, i: &Side, j: &Side, fluid_i: bool, fluid_j: bool) 
         Viscosity::LaminarSps(nu) => {
             // Laminar part of Eq. 17 (the SPS part needs the strain rates of
             // both particles and is added by the backend).
-            let lam = j.mass * 4.0 * nu * (f * r2) / ((i.rho + j.rho) * (r2 + eta2));
+            let lam = j.mass * 4.0 * nu * (f * r2) * inv_r2eta2 / (i.rho + j.rho);
             t.acc = [a * d[0] + lam * dv[0], a * d[1] + lam * dv[1]];
         }
     }
@@ -380,13 +410,7 @@ mod tests {
             diffusion: DensityDiffusion::Fourtakas(0.1),
             g: 9.81,
         };
-        let s = |x: f64, z: f64, vx: f64, rho: f64| Side {
-            pos: [x, z],
-            vel: [vx, 0.1],
-            rho,
-            p: c.eos.pressure(rho),
-            mass: 1e-3,
-        };
+        let s = |x: f64, z: f64, vx: f64, rho: f64| Side::new([x, z], [vx, 0.1], rho, c.eos.pressure(rho), 1e-3);
         let (a, b) = (s(0.0, 0.0, 0.3, 1001.0), s(1.2e-3, 0.4e-3, -0.2, 1003.0));
         let (ab, ba) = (pair(&c, &a, &b, true, true).unwrap(), pair(&c, &b, &a, true, true).unwrap());
         // Equal masses: m a_ab = -m a_ba (pairwise momentum conservation).
