@@ -606,6 +606,38 @@ fn bad_fluid_input() {
             "1 (cubic), 2 (wendland)",
         ],
     );
+    // Verlet with a VerletSteps that is not a whole number of steps.
+    for bad in ["0", "2.5", "-40"] {
+        let text = tank.replace(
+            r#"<parameter key="StepAlgorithm" value="${step}""#,
+            &format!(r#"<parameter key="VerletSteps" value="{bad}" /><parameter key="StepAlgorithm" value="${{step}}""#),
+        );
+        let (input, _, line) = gencase_fails("bad_fluid/verlet_steps", "bad.xml", &text, &[("step", "1")]);
+        assert_says(
+            &line,
+            &[
+                &at(&input, line_of(&text, r#"key="VerletSteps""#)),
+                &format!("VerletSteps = {bad}"),
+                "a whole number of steps of at least 1",
+            ],
+        );
+    }
+    // Verlet in a coupled case.
+    let boxc = include_str!("../xml_cases/fsi_momentum/Box_Def.xml");
+    let text = boxc.replace(
+        r#"<parameter key="StepAlgorithm" value="2""#,
+        r#"<parameter key="StepAlgorithm" value="1""#,
+    );
+    assert_ne!(text, boxc);
+    let (input, _, line) = gencase_fails("bad_fluid/verlet_coupled", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(&text, r#"key="StepAlgorithm""#)),
+            "StepAlgorithm = 1 (Verlet) with an LPM solid",
+            "needs 2 (symplectic)",
+        ],
+    );
     // An SPH parameter in a solid case.
     let text = edit(
         "<parameters>",
@@ -1144,4 +1176,35 @@ fn bad_dualsphysics_gauges_and_options() {
             "particles outside it at the start",
         ],
     );
+}
+
+/// A fluid case without `StepAlgorithm` runs the symplectic step, where
+/// DualSPHysics would run Verlet: gencase says so (a warning; the case is
+/// built).
+#[test]
+fn a_fluid_case_without_step_algorithm_is_warned() {
+    let tank = include_str!("../xml_cases/hydrostatic_tank/Tank_Def.xml");
+    let line = r#"            <parameter key="StepAlgorithm" value="${step}" comment="2 symplectic, 1 Verlet" />
+"#;
+    assert!(tank.contains(line));
+    let text = tank.replace(line, "");
+    let d = scratch("bad_input/no_step_algorithm");
+    let input = d.join("tank.xml");
+    std::fs::write(&input, &text).unwrap();
+    let o = gencase(input.to_str().unwrap(), &d.join("out"), &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let w: Vec<&str> = err.lines().filter(|l| l.contains("StepAlgorithm")).collect();
+    println!("{w:?}");
+    assert_eq!(w.len(), 1, "one warning: {err}");
+    assert_says(
+        w[0],
+        &[
+            "gencase: warning: ",
+            &at(&input, line_of(&text, "<parameters>")),
+            "symplectic step (2)",
+            "DualSPHysics would use Verlet (1)",
+        ],
+    );
+    assert!(d.join("out/case.xml").exists());
 }

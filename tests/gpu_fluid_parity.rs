@@ -18,7 +18,7 @@
 
 mod common;
 use common::{gpu, rel_err, Lcg};
-use lpmsph::backend::cpu_fluid::{CpuFluid, Exclusion, FluidKind, FluidSettings};
+use lpmsph::backend::cpu_fluid::{CpuFluid, Exclusion, FluidKind, FluidSettings, Integrator};
 use lpmsph::backend::fluid::{FluidBackend, FluidState};
 use lpmsph::backend::gpu::fluid::{SPS_CI, SPS_CS};
 use lpmsph::backend::gpu::{GpuContext, GpuFluid};
@@ -64,6 +64,7 @@ fn dam_break(dp: f64, col: (f64, f64), kernel: KernelKind, viscosity: Viscosity,
         domain: ([0.0, 0.0], [width + 6.0 * dp, 1.5 * col.1 + 3.0 * dp]),
         rho_limits: (700.0, 1300.0),
         dt_min: 1e-3 * h / c0,
+        integrator: Integrator::Symplectic,
     };
     let (mut kind, mut pos) = (Vec::new(), Vec::new());
     let wall0 = 3.0 * dp; // inner face of the left and bottom walls
@@ -474,6 +475,70 @@ fn fifty_steps_of_a_dam_break_wendland_fourtakas() {
 fn fifty_steps_of_a_dam_break_cubic_laminar_sps_molteni() {
     let s = dam_break_with_strays(KernelKind::Cubic, Viscosity::LaminarSps(1e-4), DensityDiffusion::Molteni(0.1));
     multi_step("dam break cubic+laminar+sps+molteni", s, 50, 1e-4, 1e-7, 1e-6);
+}
+
+/// DualSPHysics' Verlet step (`sph_verlet.wgsl` against
+/// `CpuFluid::verlet_step`) with an Euler step every 7, so 50 steps hold
+/// 7 of them; the tolerance sees the integrator: Euler at every step moves
+/// the particles more than 30 tolerances away from it on the CPU.
+#[test]
+fn fifty_verlet_steps_of_a_dam_break_with_euler_steps() {
+    let mut s = dam_break_with_strays(KernelKind::Wendland, Viscosity::Artificial(0.05), DensityDiffusion::Fourtakas(0.1));
+    s.set.integrator = Integrator::Verlet { steps: 7 };
+    let steps_of = |s: &Scene, n: usize| {
+        let mut c = CpuFluid::new(s.set, s.kind.clone(), s.pos.clone(), s.rho.clone(), s.mass.clone());
+        for _ in 0..n {
+            c.step().unwrap();
+        }
+        FluidState::of_cpu(&c)
+    };
+    let mut euler = s.clone();
+    euler.set.integrator = Integrator::Verlet { steps: 1 };
+    let (ep, _) = compare_states(&s, &steps_of(&s, 50), &steps_of(&euler, 50));
+    println!("Verlet against Euler at every step, 50 steps: positions {ep:.2e} dp apart");
+    assert!(ep > 30.0 * 1e-4, "Euler steps only {ep:.2e} dp from Verlet");
+    multi_step("dam break verlet (Euler every 7)", s, 50, 1e-4, 1e-7, 1e-6);
+}
+
+/// A Verlet run continued on the GPU from a CPU state with its velocities
+/// and densities one step back (a restart) follows the CPU run; the GPU's
+/// state read back holds them too.
+#[test]
+fn verlet_state_one_step_back_carries_through_a_restore() {
+    let Some(ctx) = gpu() else { return };
+    let mut s = dam_break(
+        0.01,
+        (0.12, 0.24),
+        KernelKind::Wendland,
+        Viscosity::Artificial(0.05),
+        DensityDiffusion::Fourtakas(0.1),
+    );
+    s.set.integrator = Integrator::Verlet { steps: 40 };
+    let mut c = CpuFluid::new(s.set, s.kind.clone(), s.pos.clone(), s.rho.clone(), s.mass.clone());
+    for _ in 0..30 {
+        c.step().unwrap();
+    }
+    let st = FluidState::of_cpu(&c);
+    assert!(st.previous.is_some(), "a Verlet state keeps the step before");
+    let mut g = gpu_fluid(ctx, &s);
+    g.restore(&st, (c.time, c.steps, c.last_dt)).unwrap();
+    for k in 0..20 {
+        let (dc, dg) = (c.step().unwrap(), g.step().unwrap());
+        assert!((dg / dc - 1.0).abs() < 1e-6, "dt of step {}: gpu {dg:e} cpu {dc:e}", 31 + k);
+    }
+    let (cs, gs) = (FluidState::of_cpu(&c), g.read_state());
+    let (ep, er) = compare_states(&s, &cs, &gs);
+    let (pc, pg) = (cs.previous.as_ref().unwrap(), gs.previous.as_ref().expect("read back"));
+    let dv = (0..pc.vel.len())
+        .map(|i| (pc.vel[i][0] - pg.vel[i][0]).abs().max((pc.vel[i][1] - pg.vel[i][1]).abs()))
+        .fold(0.0, f64::max);
+    let vmax = pc.vel.iter().map(|v| v[0].abs().max(v[1].abs())).fold(0.0, f64::max);
+    println!(
+        "Verlet restored on the GPU, 20 steps: positions {ep:.2e} dp, densities {er:.2e}, velocities one step back {:.2e} of the largest",
+        dv / vmax
+    );
+    assert!(ep < 1e-4 && er < 1e-7, "positions {ep:e} dp, densities {er:e}");
+    assert!(dv < 1e-4 * vmax, "velocities one step back differ by {dv} (largest {vmax})");
 }
 
 #[test]

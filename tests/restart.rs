@@ -171,6 +171,23 @@ fn restart_continues_a_fluid_run_bit_for_bit() {
     assert_same_outputs(&a, &b);
 }
 
+/// A Verlet run (StepAlgorithm 1) continues bit for bit: the checkpoint
+/// holds the velocities and densities one step back, and the step count
+/// places the Euler steps (every 40) where the straight run has them.
+#[test]
+fn restart_continues_a_verlet_fluid_run_bit_for_bit() {
+    let (a, b) = straight_and_restarted(
+        "xml_cases/dam_break/DamBreak_Def.xml",
+        "restart_verlet",
+        &[("dp", "0.005"), ("step", "verlet")],
+        &["--backend", "cpu", "--threads", "1"],
+        "0.04",
+        "0.08",
+        leftovers,
+    );
+    assert_same_outputs(&a, &b);
+}
+
 #[test]
 fn restart_keeps_the_rows_of_gauges_with_intervals_of_their_own() {
     // DamBreakDS_Def.xml: one gauge at every output (10 ms), one every 5 ms
@@ -296,5 +313,5 @@ fn restart_refuses_what_it_cannot_continue() {
     bytes[8..12].copy_from_slice(&1u32.to_le_bytes());
     std::fs::write(fresh.join("Restart.bin"), &bytes).unwrap();
     let e = one_line_error(&solver(&fresh, &["--restart"]));
-    assert!(e.contains("restart file version 1, this build reads version 2"), "{e}");
+    assert!(e.contains("restart file version 1, this build reads version 3"), "{e}");
 }

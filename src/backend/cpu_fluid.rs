@@ -1,7 +1,8 @@
 //! CPU backend of the WCSPH fluid (rayon, float64): fluid particles and
 //! dynamic boundary (DBC) particles, a cell-linked list rebuilt by a counting
 //! sort before every interaction, the pair terms of [`crate::stages::sph`],
-//! DualSPHysics' symplectic integrator with the variable time step, and the
+//! DualSPHysics' two integrators (symplectic, and Verlet with its periodic
+//! Euler step; [`Integrator`]) with the variable time step, and the
 //! exclusion of particles that leave the domain or the density limits.
 //!
 //! Boundary particles obey continuity (fluid neighbours only) and the
@@ -16,6 +17,7 @@
 //! pair term, so fluid plus solid conserve momentum pair by pair.
 
 use crate::model::walls::counting_sort;
+pub use crate::stages::sph::Integrator;
 use crate::stages::sph::{in_support, pair, pair_terms, Side, SphConstants, Viscosity};
 use rayon::prelude::*;
 
@@ -41,6 +43,16 @@ pub enum Exclusion {
     NonFinite,
 }
 
+/// Velocities and densities one step back (n - 1), which a Verlet step
+/// starts from besides the state at n.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct VerletPrevious {
+    /// Velocities at n - 1 \[m/s\].
+    pub vel: Vec<[f64; 2]>,
+    /// Densities at n - 1 \[kg/m^3\].
+    pub rho: Vec<f64>,
+}
+
 /// Fluid run settings besides the pair constants.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FluidSettings {
@@ -58,6 +70,8 @@ pub struct FluidSettings {
     pub rho_limits: (f64, f64),
     /// Smallest time step allowed (DtMin): below it the run stops.
     pub dt_min: f64,
+    /// Time integration.
+    pub integrator: Integrator,
 }
 
 /// Fluid and boundary particles on the CPU.
@@ -96,6 +110,9 @@ pub struct CpuFluid {
     impulse: Vec<[f64; 2]>,
     /// State at the start of the step (the symplectic corrector starts from it).
     start: (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<f64>),
+    /// Verlet: the velocities and densities at n - 1 (None before the first
+    /// step, or after a restore without them: then the state at n).
+    previous: Option<VerletPrevious>,
     /// Simulated time.
     pub time: f64,
     /// Steps taken.
@@ -307,6 +324,7 @@ impl CpuFluid {
             sides: Vec::new(),
             impulse: vec![[0.0; 2]; n],
             start: (Vec::new(), Vec::new(), Vec::new()),
+            previous: None,
             time: 0.0,
             steps: 0,
             last_dt: 0.0,
@@ -332,6 +350,7 @@ impl CpuFluid {
             f.excluded_by[e.0 as usize] += 1;
         }
         (f.time, f.steps, f.last_dt) = counters;
+        f.previous.clone_from(&state.previous);
         f
     }
 
@@ -368,8 +387,23 @@ impl CpuFluid {
         for e in state.excluded.iter().flatten() {
             self.excluded_by[e.0 as usize] += 1;
         }
+        if let Some(p) = &state.previous {
+            if p.vel.len() != n || p.rho.len() != n {
+                return Err(format!(
+                    "the checkpoint's Verlet state holds {} particles, the case {n}",
+                    p.vel.len()
+                ));
+            }
+        }
+        self.previous.clone_from(&state.previous);
         (self.time, self.steps, self.last_dt) = counters;
         Ok(())
+    }
+
+    /// Verlet: the velocities and densities at n - 1 once a step was taken
+    /// (None with the symplectic step).
+    pub fn previous(&self) -> Option<&VerletPrevious> {
+        self.previous.as_ref()
     }
 
     /// False once particle `i` is excluded.
@@ -576,7 +610,7 @@ impl CpuFluid {
 
     /// Forces and density rates at the current state (two passes with SPS:
     /// strain rates, then forces), into the particles' buffers.
-    fn interact(&mut self, reaction_dt: Option<f64>) {
+    fn interact(&mut self) {
         let excluded = &self.excluded;
         self.cells.build(&self.pos, |i| excluded[i].is_none());
         let eos = self.set.sph.eos;
@@ -623,19 +657,26 @@ impl CpuFluid {
             .enumerate()
             .with_min_len(256)
             .for_each(|(i, (a, (d, v)))| (*a, *d, *v) = this.forces_of(i, sps.then_some(&tau[..])));
-        if let (Some(dt), true) = (reaction_dt, self.has_solid()) {
-            let mut imp = std::mem::take(&mut self.impulse);
-            let this = &*self;
-            imp.par_iter_mut().enumerate().with_min_len(256).for_each(|(k, m)| {
-                if this.kind[k] == FluidKind::Solid {
-                    let f = this.reaction_of(k, sps.then_some(&tau[..]));
-                    m[0] += dt * f[0];
-                    m[1] += dt * f[1];
-                }
-            });
-            self.impulse = imp;
-        }
         (self.acc, self.drho, self.visc_dt, self.tau) = (acc, drho, vdt, tau);
+    }
+
+    /// Adds dt times the fluid's force of the last interaction to the
+    /// impulse of each solid dummy (nothing without dummies).
+    fn add_impulse(&mut self, dt: f64) {
+        if !self.has_solid() {
+            return;
+        }
+        let sps = matches!(self.set.sph.viscosity, Viscosity::LaminarSps(_));
+        let mut imp = std::mem::take(&mut self.impulse);
+        let this = &*self;
+        imp.par_iter_mut().enumerate().with_min_len(256).for_each(|(k, m)| {
+            if this.kind[k] == FluidKind::Solid {
+                let f = this.reaction_of(k, sps.then_some(&this.tau[..]));
+                m[0] += dt * f[0];
+                m[1] += dt * f[1];
+            }
+        });
+        self.impulse = imp;
     }
 
     /// Diagnostics (parity tests): builds the cell list and runs the
@@ -646,7 +687,7 @@ impl CpuFluid {
     /// acceleration the pair gives them). The twin of
     /// `GpuFluid::interaction_terms`.
     pub fn interaction_terms(&mut self) -> Vec<[f64; 4]> {
-        self.interact(None);
+        self.interact();
         let sps = matches!(self.set.sph.viscosity, Viscosity::LaminarSps(_));
         (0..self.len())
             .map(|i| {
@@ -699,9 +740,9 @@ impl CpuFluid {
         self.set.cfl * dt_f.min(dt_cv)
     }
 
-    /// One symplectic step (predictor at n, interaction at n + 1/2,
-    /// corrector) with the variable dt; returns the step used. `Err` when dt
-    /// falls below DtMin.
+    /// One step of the case's integrator (symplectic: predictor at n,
+    /// interaction at n + 1/2, corrector; Verlet: one interaction) with the
+    /// variable dt; returns the step used. `Err` when dt falls below DtMin.
     pub fn step(&mut self) -> Result<f64, String> {
         self.step_with(|dt| dt)
     }
@@ -724,12 +765,8 @@ impl CpuFluid {
         Ok(n)
     }
 
-    /// One symplectic step whose dt is `choose(variable dt)` (at most the
-    /// variable dt). Solid dummies move with their velocity (prescribed
-    /// motion); the fluid's impulse on them is accumulated (see
-    /// [`Self::take_impulse`]).
-    pub fn step_with(&mut self, choose: impl FnOnce(f64) -> f64) -> Result<f64, String> {
-        self.interact(None);
+    /// The variable dt of the interaction just run, or the DtMin stop.
+    fn checked_dt(&self) -> Result<f64, String> {
         let dt_var = self.variable_dt();
         if !(dt_var >= self.set.dt_min) {
             return Err(format!(
@@ -737,6 +774,81 @@ impl CpuFluid {
                 self.set.dt_min, self.time
             ));
         }
+        Ok(dt_var)
+    }
+
+    /// One step of the case's integrator whose dt is `choose(variable dt)`
+    /// (at most the variable dt). Solid dummies move with their velocity
+    /// (prescribed motion); the fluid's impulse on them is accumulated (see
+    /// [`Self::take_impulse`]).
+    pub fn step_with(&mut self, choose: impl FnOnce(f64) -> f64) -> Result<f64, String> {
+        match self.set.integrator {
+            Integrator::Symplectic => self.symplectic_step(choose),
+            Integrator::Verlet { steps } => self.verlet_step(choose, steps),
+        }
+    }
+
+    /// DualSPHysics' Verlet step ([`Integrator::Verlet`]): one interaction
+    /// at n, dt from it, then the leapfrog update from n - 1 (or, every
+    /// `every`-th step, the Euler update from n). Boundaries stay at rest
+    /// with rho >= rho0; solid dummies move r += dt v with rho >= rho0 and
+    /// receive dt times the fluid's force at n.
+    fn verlet_step(&mut self, choose: impl FnOnce(f64) -> f64, every: u32) -> Result<f64, String> {
+        self.interact();
+        let dt_var = self.checked_dt()?;
+        let dt = choose(dt_var).min(dt_var);
+        self.add_impulse(dt);
+        let VerletPrevious {
+            vel: mut vm1,
+            rho: mut rm1,
+        } = self.previous.take().unwrap_or_else(|| VerletPrevious {
+            vel: self.vel.clone(),
+            rho: self.rho.clone(),
+        });
+        let euler = (self.steps + 1).is_multiple_of(u64::from(every.max(1)));
+        let dt2 = if euler { dt } else { dt + dt };
+        let dt205 = 0.5 * dt * dt;
+        let rho_floor = self.set.sph.eos.rho0;
+        for i in 0..self.len() {
+            let (v, r) = (self.vel[i], self.rho[i]);
+            let (vb, rb) = if euler { (v, r) } else { (vm1[i], rm1[i]) };
+            vm1[i] = v;
+            rm1[i] = r;
+            if !self.is_active(i) {
+                continue;
+            }
+            let rnew = rb + dt2 * self.drho[i];
+            match self.kind[i] {
+                FluidKind::Fluid => {
+                    let a = self.acc[i];
+                    let p = self.pos[i];
+                    self.pos[i] = [p[0] + v[0] * dt + a[0] * dt205, p[1] + v[1] * dt + a[1] * dt205];
+                    self.vel[i] = [vb[0] + a[0] * dt2, vb[1] + a[1] * dt2];
+                    self.rho[i] = rnew;
+                }
+                FluidKind::Solid => {
+                    let p = self.pos[i];
+                    self.pos[i] = [p[0] + dt * v[0], p[1] + dt * v[1]];
+                    self.rho[i] = rnew.max(rho_floor);
+                }
+                FluidKind::Bound => {
+                    self.vel[i] = [0.0; 2];
+                    self.rho[i] = rnew.max(rho_floor);
+                }
+            }
+        }
+        self.previous = Some(VerletPrevious { vel: vm1, rho: rm1 });
+        self.time += dt;
+        self.steps += 1;
+        self.last_dt = dt;
+        self.exclude();
+        Ok(dt)
+    }
+
+    /// The symplectic step ([`Integrator::Symplectic`]).
+    fn symplectic_step(&mut self, choose: impl FnOnce(f64) -> f64) -> Result<f64, String> {
+        self.interact();
+        let dt_var = self.checked_dt()?;
         let dt = choose(dt_var).min(dt_var);
         // The start of the step, in buffers kept from step to step.
         let (mut r0, mut v0, mut rho0) = std::mem::take(&mut self.start);
@@ -762,7 +874,8 @@ impl CpuFluid {
                 FluidKind::Bound => self.rho[i] = self.rho[i].max(rho_floor),
             }
         }
-        self.interact(Some(dt));
+        self.interact();
+        self.add_impulse(dt);
         // Corrector.
         for i in 0..self.len() {
             if !self.is_active(i) {
@@ -1017,6 +1130,7 @@ mod tests {
             domain: ([-0.01, -0.01], [0.04, 0.04]),
             rho_limits: (700.0, 1300.0),
             dt_min: 1e-9,
+            integrator: Integrator::Symplectic,
         };
         let mut seed = 12345u64;
         let mut rnd = move || {
@@ -1056,7 +1170,7 @@ mod tests {
     /// Forces of `f` at its current state from the neighbour lists (the
     /// interaction) and from a search of the cells, per particle, as bits.
     fn listed_and_searched(f: &mut CpuFluid) -> (Vec<[u64; 4]>, Vec<[u64; 4]>) {
-        f.interact(None);
+        f.interact();
         assert!(
             (0..f.len()).any(|i| f.kind[i] == FluidKind::Fluid && f.tau[i] != [0.0; 3]),
             "the SPS stresses are exercised"
@@ -1103,7 +1217,7 @@ mod tests {
     #[test]
     fn a_full_list_falls_back_to_the_search() {
         let mut f = stirred_block();
-        f.interact(None);
+        f.interact();
         let i = 210; // inside the block
         let (mut js, mut fs) = (vec![0u32; 64], vec![0.0; 64]);
         let (tau, n) = f.sps_tau(i, &mut js, &mut fs);
@@ -1111,5 +1225,58 @@ mod tests {
         let (mut js, mut fs) = (vec![0u32; 8], vec![0.0; 8]);
         let (tau_short, n_short) = f.sps_tau(i, &mut js, &mut fs);
         assert_eq!((n_short, tau_short), (NearList::NONE, tau));
+    }
+
+    /// DualSPHysics' Verlet recurrence on a falling particle (no
+    /// neighbours: a = g exactly, so dt is constant): the state one step
+    /// back starts as the initial state, so step 1 gives v = v0 + 2 dt g;
+    /// leapfrog steps v^{n+1} = v^{n-1} + 2 dt g; the Euler step (every
+    /// `steps`-th) v^n + dt g; always z^{n+1} = z^n + dt v^n + dt^2 g / 2.
+    #[test]
+    fn verlet_steps_follow_dualsphysics_recurrence() {
+        let dp = 1e-3;
+        let g = 9.81;
+        let set = FluidSettings {
+            sph: SphConstants {
+                kernel: Kernel::new(KernelKind::Wendland, 1.5 * dp, dp),
+                eos: Tait::new(1000.0, 7.0, 20.0),
+                viscosity: Viscosity::Artificial(0.01),
+                visco_bound_factor: 1.0,
+                diffusion: DensityDiffusion::None,
+                g,
+            },
+            gravity: [0.0, -g],
+            cfl: 0.2,
+            dp,
+            domain: ([0.0, 0.0], [1.0, 1.0]),
+            rho_limits: (700.0, 1300.0),
+            dt_min: 1e-9,
+            integrator: Integrator::Verlet { steps: 4 },
+        };
+        let mut f = CpuFluid::new(set, vec![FluidKind::Fluid], vec![[0.5, 0.9]], vec![1000.0], vec![1e-3]);
+        let dt = 0.2 * (1.5 * dp / g).sqrt().min(1.5 * dp / 20.0);
+        // v in units of dt g after steps 1..8: leapfrog pairs, Euler at 4 and 8.
+        let expected_v = [-2.0, -2.0, -4.0, -5.0, -6.0, -7.0, -8.0, -9.0];
+        let (mut z, mut v) = (0.9, 0.0);
+        for (k, ev) in expected_v.iter().enumerate() {
+            let used = f.step().unwrap();
+            assert!((used / dt - 1.0).abs() < 1e-12, "step {k}: dt {used} vs {dt}");
+            z += dt * v - 0.5 * dt * dt * g;
+            v = ev * dt * g;
+            assert!(
+                (f.vel[0][1] - v).abs() < 1e-12 * v.abs(),
+                "step {}: v {} vs {v}",
+                k + 1,
+                f.vel[0][1]
+            );
+            assert!((f.pos[0][1] - z).abs() < 1e-14, "step {}: z {} vs {z}", k + 1, f.pos[0][1]);
+            assert_eq!(f.vel[0][0], 0.0);
+        }
+        let prev = f.previous().expect("kept");
+        assert!(
+            (prev.vel[0][1] - (-8.0 * dt * g)).abs() < 1e-12,
+            "v one step back {:?}",
+            prev.vel[0]
+        );
     }
 }

@@ -3,7 +3,7 @@
 //! time, the counters, and the state read back (with the CPU's gauges over
 //! it), and for coupled runs [`CoupledFluid`] (solid dummies).
 
-use crate::backend::cpu_fluid::{CpuFluid, Exclusion, FluidKind, FluidSettings};
+use crate::backend::cpu_fluid::{CpuFluid, Exclusion, FluidKind, FluidSettings, VerletPrevious};
 use crate::backend::gpu::fluid::GpuFluid;
 
 /// The particles of a fluid backend at one time (positions in the case's
@@ -18,6 +18,9 @@ pub struct FluidState {
     pub rho: Vec<f64>,
     /// Why and when each particle was excluded (None while active).
     pub excluded: Vec<Option<(Exclusion, f64)>>,
+    /// Verlet runs: velocities and densities one step back (None with the
+    /// symplectic step, or before the first Verlet step).
+    pub previous: Option<VerletPrevious>,
 }
 
 impl FluidState {
@@ -28,6 +31,7 @@ impl FluidState {
             vel: f.vel.clone(),
             rho: f.rho.clone(),
             excluded: (0..f.len()).map(|i| f.exclusion(i)).collect(),
+            previous: f.previous().cloned(),
         }
     }
 
@@ -98,7 +102,9 @@ pub trait FluidBackend {
     fn view(&mut self) -> FluidView<'_>;
     /// Puts back a state read by [`Self::state`] with its counters (time,
     /// steps, last dt): the symplectic step starts from positions,
-    /// velocities and densities alone, so this is all a restart needs.
+    /// velocities and densities alone, a Verlet step also from the
+    /// velocities and densities one step back, which the state holds, so
+    /// this is all a restart needs.
     fn restore(&mut self, state: &FluidState, counters: (f64, u64, f64)) -> Result<(), String>;
 }
 
@@ -218,8 +224,8 @@ pub trait CoupledFluid: FluidBackend {
     /// Moves the solid dummies to the solid's positions and velocities (one
     /// entry per solid particle, in order).
     fn set_solid_motion(&mut self, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> Result<(), String>;
-    /// One symplectic step whose dt is `choose(variable dt)` (at most the
-    /// variable dt); returns the step used. `Err` when dt collapses.
+    /// One step of the integrator whose dt is `choose(variable dt)` (at
+    /// most the variable dt); returns the step used. `Err` when dt collapses.
     fn step_with(&mut self, choose: &mut dyn FnMut(f64) -> f64) -> Result<f64, String>;
     /// Advances by exactly `duration` in equal steps no longer than the
     /// variable dt; returns the number of steps.

@@ -14,15 +14,16 @@
 //!
 //! Then the WCSPH fluid (`--fluid-sizes`): a dam break (water column a x 2a,
 //! 3 layers of DBC walls, Wendland, artificial viscosity, Fourtakas
-//! diffusion, h = 1.5 dp) stepped by the symplectic step with the variable dt
-//! on the CPU (`CpuFluid`, f64, each thread count) and the GPU (`GpuFluid`,
+//! diffusion, h = 1.5 dp) stepped by each integrator of `--fluid-steps`
+//! (symplectic: two interactions per step; Verlet: one, with its Euler
+//! step every 40) with the variable dt on the CPU (`CpuFluid`, f64, each thread count) and the GPU (`GpuFluid`,
 //! f32, steps queued in blocks with one readback per block): particle-steps
 //! per second (fluid and boundary particles), CPU use, GPU/CPU against the
 //! first CPU row.
 
 use clap::Parser;
 use lpmsph::backend::cpu::CpuSolid;
-use lpmsph::backend::cpu_fluid::{CpuFluid, FluidKind, FluidSettings};
+use lpmsph::backend::cpu_fluid::{CpuFluid, FluidKind, FluidSettings, Integrator};
 use lpmsph::backend::gpu::{GpuContext, GpuFluid, GpuSolid};
 use lpmsph::backend::{Damping, ForceInput, IntegrateInput, SolidBackend};
 use lpmsph::case::{parse_case, Case};
@@ -73,13 +74,17 @@ struct Args {
     /// Fluid particle counts of the dam break (approximate: the water column).
     #[arg(long, value_delimiter = ',', default_values_t = vec![10_000usize])]
     fluid_sizes: Vec<usize>,
+    /// Fluid integrators to time: symplectic, verlet (DualSPHysics'
+    /// StepAlgorithm 2 and 1, VerletSteps 40).
+    #[arg(long, value_delimiter = ',', value_parser = ["symplectic", "verlet"], default_values_t = vec!["symplectic".to_string(), "verlet".to_string()])]
+    fluid_steps: Vec<String>,
     /// What to measure: solid, fluid.
     #[arg(long, value_delimiter = ',', default_values_t = vec!["solid".to_string(), "fluid".to_string()])]
     parts: Vec<String>,
 }
 
 /// The dam-break scene of the fluid benchmark: about `n` fluid particles.
-fn dam_break(n: usize) -> (FluidSettings, Vec<FluidKind>, Vec<[f64; 2]>, Vec<f64>, Vec<f64>) {
+fn dam_break(n: usize, integrator: Integrator) -> (FluidSettings, Vec<FluidKind>, Vec<[f64; 2]>, Vec<f64>, Vec<f64>) {
     let nx = ((n as f64 / 2.0).sqrt()).round().max(2.0) as usize;
     let nz = 2 * nx;
     let dp = 1e-3;
@@ -104,6 +109,7 @@ fn dam_break(n: usize) -> (FluidSettings, Vec<FluidKind>, Vec<[f64; 2]>, Vec<f64
         domain: ([0.0, 0.0], [lx, lz]),
         rho_limits: (700.0, 1300.0),
         dt_min: 1e-4 * h / c0,
+        integrator,
     };
     let (mut kind, mut pos) = (Vec::new(), Vec::new());
     for iz in 0..nz {
@@ -155,8 +161,8 @@ fn time_fluid(
     })
 }
 
-fn measure_fluid_cpu(n: usize, threads: usize, seconds: f64) -> Result<Row, String> {
-    let (set, kind, pos, rho, mass) = dam_break(n);
+fn measure_fluid_cpu(n: usize, integrator: Integrator, threads: usize, seconds: f64) -> Result<Row, String> {
+    let (set, kind, pos, rho, mass) = dam_break(n, integrator);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
     pool.install(|| {
         let mut f = CpuFluid::new(set, kind, pos, rho, mass);
@@ -175,8 +181,8 @@ fn measure_fluid_cpu(n: usize, threads: usize, seconds: f64) -> Result<Row, Stri
     })
 }
 
-fn measure_fluid_gpu(ctx: &Arc<GpuContext>, n: usize, seconds: f64) -> Result<Row, String> {
-    let (set, kind, pos, rho, mass) = dam_break(n);
+fn measure_fluid_gpu(ctx: &Arc<GpuContext>, n: usize, integrator: Integrator, seconds: f64) -> Result<Row, String> {
+    let (set, kind, pos, rho, mass) = dam_break(n, integrator);
     let mut f = GpuFluid::new(ctx.clone(), set, kind, pos, rho, mass)?;
     let np = f.len();
     let mut r = time_fluid(
@@ -193,46 +199,58 @@ fn measure_fluid_gpu(ctx: &Arc<GpuContext>, n: usize, seconds: f64) -> Result<Ro
 }
 
 fn fluid_rows(a: &Args, gpu: Option<&Arc<GpuContext>>) {
-    lpmsph::say!("lpmsph-bench: WCSPH fluid step (dam break: cell list, interaction, dt, predictor, cell list, interaction, corrector)");
+    lpmsph::say!("lpmsph-bench: WCSPH fluid step (dam break; symplectic: cell list, interaction, dt, predictor, cell list, interaction, corrector; verlet: cell list, interaction, dt, update)");
     lpmsph::say!(
-        "| particles | backend | threads | precision | steps | wall [s] | particle-steps/s | CPU use | GPU/CPU | device bytes/particle |"
+        "| particles | step | backend | threads | precision | steps | wall [s] | particle-steps/s | CPU use | GPU/CPU | device bytes/particle |"
     );
-    lpmsph::say!("|---:|---|---:|---|---:|---:|---:|---:|---:|---:|");
+    lpmsph::say!("|---:|---|---|---:|---|---:|---:|---:|---:|---:|---:|");
     for &n in &a.fluid_sizes {
-        let mut cpu_ref: Option<f64> = None;
-        for backend in &a.backends {
-            let runs: Vec<(usize, Result<Row, String>)> = match backend.as_str() {
-                "gpu" => vec![(1, measure_fluid_gpu(gpu.expect("opened"), n, a.seconds))],
-                _ => a.threads.iter().map(|&t| (t, measure_fluid_cpu(n, t, a.seconds))).collect(),
+        for name in &a.fluid_steps {
+            // clap admits only these two names.
+            let integrator = if name == "verlet" {
+                Integrator::Verlet { steps: 40 }
+            } else {
+                Integrator::Symplectic
             };
-            for (t, r) in runs {
-                let prec = if backend == "gpu" { "f32" } else { "f64" };
-                let r = match r {
-                    Ok(r) => r,
-                    Err(e) => {
-                        lpmsph::say!("| ~{n} | {backend} | {t} | {prec} | - | - | {e} | | | |");
-                        continue;
+            let mut cpu_ref: Option<f64> = None;
+            for backend in &a.backends {
+                let runs: Vec<(usize, Result<Row, String>)> = match backend.as_str() {
+                    "gpu" => vec![(1, measure_fluid_gpu(gpu.expect("opened"), n, integrator, a.seconds))],
+                    _ => a
+                        .threads
+                        .iter()
+                        .map(|&t| (t, measure_fluid_cpu(n, integrator, t, a.seconds)))
+                        .collect(),
+                };
+                for (t, r) in runs {
+                    let prec = if backend == "gpu" { "f32" } else { "f64" };
+                    let r = match r {
+                        Ok(r) => r,
+                        Err(e) => {
+                            lpmsph::say!("| ~{n} | {name} | {backend} | {t} | {prec} | - | - | {e} | | | |");
+                            continue;
+                        }
+                    };
+                    let psteps = r.particles as f64 * r.steps as f64 / r.wall;
+                    let ratio = match (backend.as_str(), cpu_ref) {
+                        ("gpu", Some(c)) => format!("{:.2}", psteps / c),
+                        _ => String::new(),
+                    };
+                    if backend == "cpu" && cpu_ref.is_none() {
+                        cpu_ref = Some(psteps);
                     }
-                };
-                let psteps = r.particles as f64 * r.steps as f64 / r.wall;
-                let ratio = match (backend.as_str(), cpu_ref) {
-                    ("gpu", Some(c)) => format!("{:.2}", psteps / c),
-                    _ => String::new(),
-                };
-                if backend == "cpu" && cpu_ref.is_none() {
-                    cpu_ref = Some(psteps);
+                    let mem = r
+                        .device_bytes
+                        .map(|b| format!("{:.0}", b as f64 / r.particles as f64))
+                        .unwrap_or_default();
+                    lpmsph::say!(
+                        "| {} | {name} | {backend} | {t} | {prec} | {} | {:.2} | {psteps:.3e} | {:.0} % | {ratio} | {mem} |",
+                        r.particles,
+                        r.steps,
+                        r.wall,
+                        100.0 * r.cpu_use
+                    );
                 }
-                let mem = r
-                    .device_bytes
-                    .map(|b| format!("{:.0}", b as f64 / r.particles as f64))
-                    .unwrap_or_default();
-                lpmsph::say!(
-                    "| {} | {backend} | {t} | {prec} | {} | {:.2} | {psteps:.3e} | {:.0} % | {ratio} | {mem} |",
-                    r.particles,
-                    r.steps,
-                    r.wall,
-                    100.0 * r.cpu_use
-                );
             }
         }
     }

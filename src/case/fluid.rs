@@ -7,7 +7,7 @@
 
 use super::parse::{Ctx, R};
 use super::xml::Element;
-use crate::stages::sph::{DensityDiffusion, KernelKind, Viscosity};
+use crate::stages::sph::{DensityDiffusion, Integrator, KernelKind, Viscosity};
 
 /// A value that may be given or computed (`auto="true"` or absent).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -91,6 +91,12 @@ pub struct SphOptions {
     pub rho_limits: (f64, f64),
     /// `PartsOutMax`: fraction of fluid particles that may be excluded before the run stops (default 1).
     pub parts_out_max: f64,
+    /// Time integration (`StepAlgorithm`: 1 / verlet with `VerletSteps`,
+    /// default 40; 2 / symplectic, the default here; DualSPHysics' is 1).
+    pub integrator: Integrator,
+    /// `StepAlgorithm` was given (without it gencase warns that
+    /// DualSPHysics' default differs).
+    pub step_algorithm_given: bool,
 }
 
 impl Default for SphOptions {
@@ -104,6 +110,8 @@ impl Default for SphOptions {
             dt_min: None,
             rho_limits: (700.0, 1300.0),
             parts_out_max: 1.0,
+            integrator: Integrator::Symplectic,
+            step_algorithm_given: false,
         }
     }
 }
@@ -254,16 +262,29 @@ pub(super) fn parse_sph_options<'e>(cx: &Ctx, get: &dyn Fn(&str) -> Option<(&'e 
             )),
         }
     };
-    if let Some((k, el)) = choice("StepAlgorithm", &[("1", "verlet"), ("2", "symplectic")])? {
+    let verlet_steps = match num("VerletSteps")? {
+        None => 40,
+        Some((v, el)) => {
+            if !(v >= 1.0 && v.fract() == 0.0 && v <= f64::from(u32::MAX)) {
+                return Err(cx.err(
+                    el,
+                    format!("VerletSteps = {v}: expected a whole number of steps of at least 1 (DualSPHysics uses 40)"),
+                ));
+            }
+            v as u32
+        }
+    };
+    if let Some((k, _)) = choice("StepAlgorithm", &[("1", "verlet"), ("2", "symplectic")])? {
+        o.step_algorithm_given = true;
         if k == 0 {
-            return Err(cx.err(el, "StepAlgorithm = Verlet is not implemented: use 2 (symplectic)".into()));
+            o.integrator = Integrator::Verlet { steps: verlet_steps };
         }
     }
     // DualSPHysics options that a file may carry at their "off" values.
     // SavePosDouble: positions are kept in float64 on the CPU and written
-    // so; VerletSteps: Verlet only; ShiftCoef and ShiftTFS: with Shifting
-    // only; RigidAlgorithm and FtPause: floating bodies only (none here).
-    for k in ["SavePosDouble", "VerletSteps", "ShiftCoef", "ShiftTFS", "RigidAlgorithm", "FtPause"] {
+    // so; ShiftCoef and ShiftTFS: with Shifting only; RigidAlgorithm and
+    // FtPause: floating bodies only (none here).
+    for k in ["SavePosDouble", "ShiftCoef", "ShiftTFS", "RigidAlgorithm", "FtPause"] {
         num(k)?;
     }
     for (k, off, what) in [

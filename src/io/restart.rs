@@ -4,12 +4,13 @@
 //! is the run that was never interrupted, bit for bit: the file holds the
 //! solid's displacement with its rounding compensation, velocity,
 //! acceleration and bond masks, the fluid's positions, velocities and
-//! densities (the symplectic step starts from them alone), the counters and
+//! densities (the symplectic step starts from them alone; a Verlet run also
+//! keeps the velocities and densities one step back), the counters and
 //! schedules of the time loop, and the length of every CSV at that instant
 //! (rows written after it are cut off on restart). Layout: docs/file-formats.md.
 
 use super::binary::{Decoder, Encoder};
-use crate::backend::cpu_fluid::Exclusion;
+use crate::backend::cpu_fluid::{Exclusion, VerletPrevious};
 use crate::backend::fluid::FluidState;
 use crate::backend::SolidCheckpoint;
 use crate::case::CaseError;
@@ -17,8 +18,9 @@ use std::path::Path;
 
 /// Magic bytes of a restart file.
 pub const MAGIC: &[u8; 8] = b"LPMSPHRS";
-/// Restart format version (2: ends with a checksum).
-pub const VERSION: u32 = 2;
+/// Restart format version (2: ends with a checksum; 3: the fluid's Verlet
+/// state one step back).
+pub const VERSION: u32 = 3;
 /// Name of the restart file in a run's output directory.
 pub const FILE_NAME: &str = "Restart.bin";
 
@@ -234,6 +236,14 @@ pub fn encode(r: &Restart) -> Vec<u8> {
             e.f64(f.next_row);
             e.u64(f.forces.len() as u64);
             e.pod(&f.forces);
+            match &st.previous {
+                None => e.u32(0),
+                Some(p) => {
+                    e.u32(1);
+                    e.pod(&p.vel);
+                    e.pod(&p.rho);
+                }
+            }
         }
     }
     e.bytes(b"END.");
@@ -358,8 +368,22 @@ pub fn decode(data: &[u8], file: &str) -> Result<Restart, CaseError> {
         let next_row = d.f64("next Fsi.csv row")?;
         let nfo = d.u64("hydrodynamic force count")? as usize;
         let forces = d.pod(nfo, "hydrodynamic forces")?;
+        let previous = if get_flag(&mut d, "Verlet section")? {
+            Some(VerletPrevious {
+                vel: d.pod(n, "Verlet velocities one step back")?,
+                rho: d.pod(n, "Verlet densities one step back")?,
+            })
+        } else {
+            None
+        };
         Some(FluidLoop {
-            state: FluidState { pos, vel, rho, excluded },
+            state: FluidState {
+                pos,
+                vel,
+                rho,
+                excluded,
+                previous,
+            },
             counters,
             next_out,
             next_gauge,
@@ -474,6 +498,10 @@ mod tests {
                     vel: vec![[0.0; 2]; 2],
                     rho: vec![1000.0, 1001.0],
                     excluded: vec![None, Some((Exclusion::Density, 0.25))],
+                    previous: Some(VerletPrevious {
+                        vel: vec![[0.5, -0.5], [0.0; 2]],
+                        rho: vec![999.0, 1002.0],
+                    }),
                 },
                 counters: (1.5e-3, 40, 3e-5),
                 pvd: vec![(0.0, "vtk/PartFluid_0000.vtu".into())],
@@ -498,7 +526,7 @@ mod tests {
         old[8..12].copy_from_slice(&1u32.to_le_bytes());
         let e = decode(&old, "Restart.bin").unwrap_err().to_string();
         assert!(
-            e.contains("version 1, this build reads version 2") && e.contains("rerun from the start"),
+            e.contains("version 1, this build reads version 3") && e.contains("rerun from the start"),
             "{e}"
         );
     }

@@ -1,6 +1,6 @@
 //! The time loop of a fluid-only case (WCSPH, CPU, float64): fluid particles
-//! and the wall particles as dynamic boundaries, the symplectic step with the
-//! variable dt, outputs (`vtk/PartFluid_NNNN.vtu`, `PartFluid.pvd`,
+//! and the wall particles as dynamic boundaries, the symplectic or Verlet step
+//! with the variable dt, outputs (`vtk/PartFluid_NNNN.vtu`, `PartFluid.pvd`,
 //! `RunFluid.csv`, `Gauges.csv`) and the health checks of the fluid (dt
 //! collapse, particles excluded beyond PartsOutMax).
 
@@ -135,6 +135,7 @@ pub fn build(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidResolved
         domain: r.domain,
         rho_limits: f.options.rho_limits,
         dt_min: r.dt_min,
+        integrator: f.options.integrator,
     };
     let n = all.fluid.len() + all.walls.len() + all.solid.len();
     let mut kind = Vec::with_capacity(n);
@@ -681,7 +682,7 @@ pub fn run_fluid(
 /// Logs the fluid's resolved constants.
 pub fn log_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidResolved) {
     log::info!(
-        "case '{}': fluid {} particles + {} boundary particles{}, dp = {:e} m, h = {:.4e} m, c0 = {:.3} m/s, hswl = {:.4} m, {} kernel, {:?}, {:?}, CFL {}",
+        "case '{}': fluid {} particles + {} boundary particles{}, dp = {:e} m, h = {:.4e} m, c0 = {:.3} m/s, hswl = {:.4} m, {} kernel, {:?}, {:?}, {:?} step, CFL {}",
         case.name,
         all.fluid.len(),
         all.walls.len(),
@@ -697,6 +698,7 @@ pub fn log_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidReso
         f.options.kernel.name(),
         f.options.viscosity,
         f.options.diffusion,
+        f.options.integrator,
         f.constants.cfl
     );
 }

@@ -35,6 +35,8 @@ pub enum Stage {
     SphInteraction,
     /// Fluid: symplectic predictor/corrector with the variable dt, DBC clamp, exclusions.
     SphIntegrate,
+    /// Fluid: Verlet update (StepAlgorithm 1) with the variable dt, DBC clamp, exclusions.
+    SphVerlet,
     /// Coupling: the solid's particles as moving dummies of the fluid, their
     /// forces returned to the solid, the solid sub-cycled (paper Eq. 18-20).
     FsiCoupling,
@@ -58,6 +60,7 @@ impl Stage {
             Stage::SphCells => "sph_cells",
             Stage::SphInteraction => "sph_interaction",
             Stage::SphIntegrate => "sph_integrate",
+            Stage::SphVerlet => "sph_verlet",
             Stage::FsiCoupling => "fsi_coupling",
         }
     }
@@ -78,8 +81,12 @@ impl StagePlan {
         if solid {
             stages.extend(Self::solid_stages(case));
         }
-        if case.fluid.is_some() {
-            stages.extend([Stage::SphCells, Stage::SphInteraction, Stage::SphIntegrate]);
+        if let Some(f) = &case.fluid {
+            let update = match f.options.integrator {
+                crate::stages::sph::Integrator::Symplectic => Stage::SphIntegrate,
+                crate::stages::sph::Integrator::Verlet { .. } => Stage::SphVerlet,
+            };
+            stages.extend([Stage::SphCells, Stage::SphInteraction, update]);
             if solid {
                 stages.push(Stage::FsiCoupling);
             }

@@ -367,6 +367,30 @@ pub fn pair_terms(c: &SphConstants, i: &Side, j: &Side, fluid_i: bool, fluid_j: 
     t
 }
 
+/// The time integration of the fluid (DualSPHysics' `StepAlgorithm`).
+///
+/// Both take dt from the interaction at the start of the step (CFL, the
+/// same formula). The symplectic step interacts twice per step (at n and
+/// at n + 1/2); Verlet once, so a Verlet step costs about half.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Integrator {
+    /// `StepAlgorithm` 2: predictor to n + 1/2, interaction there, corrector
+    /// (second order).
+    Symplectic,
+    /// `StepAlgorithm` 1, DualSPHysics' Verlet: with the forces a^n and the
+    /// density rate at n, v^{n+1} = v^{n-1} + 2 dt a^n,
+    /// r^{n+1} = r^n + dt v^n + dt^2/2 a^n, rho^{n+1} = rho^{n-1} + 2 dt
+    /// Drho^n; every `steps`-th step (`VerletSteps`, DualSPHysics' default
+    /// 40) is an Euler step from n instead (v^n + dt a^n, rho^n + dt Drho^n),
+    /// which keeps the two interleaved leapfrog sequences together. Before
+    /// the first step the state at n - 1 is the initial state
+    /// (DualSPHysics' VelrhopM1 = Velrhop).
+    Verlet {
+        /// Steps per Euler step (at least 1; 1 makes every step an Euler step).
+        steps: u32,
+    },
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -91,6 +91,7 @@
             </gauges>
         </special>
         <parameters>
+            <parameter key="StepAlgorithm" value="2" comment="symplectic (a coupled case needs it)" />
             <parameter key="Kernel" value="2" comment="wendland" />
             <parameter key="ViscoTreatment" value="2" comment="laminar+sps" />
             <parameter key="Visco" value="1e-6" units_comment="m^2/s" />

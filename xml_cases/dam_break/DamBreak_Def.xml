@@ -10,6 +10,7 @@
         <vars>
             <var name="dp" value="0.0025" units_comment="m" comment="a / 40" />
             <var name="visco" value="0.01" comment="artificial viscosity alpha" />
+            <var name="step" value="symplectic" comment="StepAlgorithm: symplectic, or verlet (VerletSteps 40)" />
         </vars>
         <constantsdef>
             <gravity x="0" y="0" z="-9.81" units_comment="m/s^2" />
@@ -56,7 +57,7 @@
             </gauges>
         </special>
         <parameters>
-            <parameter key="StepAlgorithm" value="symplectic" />
+            <parameter key="StepAlgorithm" value="${step}" />
             <parameter key="Kernel" value="wendland" />
             <parameter key="ViscoTreatment" value="artificial" />
             <parameter key="Visco" value="${visco}" />

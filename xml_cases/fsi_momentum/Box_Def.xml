@@ -55,6 +55,7 @@
     </casedef>
     <execution>
         <parameters>
+            <parameter key="StepAlgorithm" value="2" comment="symplectic (a coupled case needs it)" />
             <parameter key="Kernel" value="2" comment="wendland" />
             <parameter key="ViscoTreatment" value="1" comment="artificial" />
             <parameter key="Visco" value="0.05" />

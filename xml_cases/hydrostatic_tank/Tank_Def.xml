@@ -9,6 +9,7 @@
             <var name="dp" value="0.01" units_comment="m" />
             <var name="tmax" value="1" units_comment="s" comment="the GPU test runs 0.1 s" />
             <var name="tout" value="0.1" units_comment="s" />
+            <var name="step" value="2" comment="StepAlgorithm: 2 symplectic, 1 Verlet (VerletSteps 40)" />
         </vars>
         <constantsdef>
             <gravity x="0" y="0" z="-9.81" units_comment="m/s^2" />
@@ -55,7 +56,7 @@
             </gauges>
         </special>
         <parameters>
-            <parameter key="StepAlgorithm" value="2" comment="symplectic" />
+            <parameter key="StepAlgorithm" value="${step}" comment="2 symplectic, 1 Verlet" />
             <parameter key="Kernel" value="2" comment="1: cubic, 2: wendland" />
             <parameter key="ViscoTreatment" value="1" comment="1: artificial, 2: laminar+sps" />
             <parameter key="Visco" value="0.05" />

@@ -54,6 +54,7 @@
     </casedef>
     <execution>
         <parameters>
+            <parameter key="StepAlgorithm" value="symplectic" />
             <parameter key="Kernel" value="wendland" />
             <parameter key="ViscoTreatment" value="artificial" />
             <parameter key="Visco" value="0.05" />

@@ -7,7 +7,9 @@
 //! cell list (pressures and atomic counts, prefix sum, scatter, per-cell
 //! order), SPS stresses (laminar+SPS only), interaction, the variable dt
 //! (a reduction kept on the device), predictor, the cell list and interaction
-//! again, corrector with the exclusions. Many steps go in one submission; the
+//! again, corrector with the exclusions; with Verlet (`Integrator::Verlet`)
+//! cell list, interaction, dt and the Verlet update with the exclusions
+//! (`kernels/sph_verlet.wgsl`). Many steps go in one submission; the
 //! device logs each step's dt, so the host reads the dt sequence, the step
 //! count, the exclusion counts and a DtMin collapse in one small readback
 //! ([`GpuFluid::sync`]). [`GpuFluid::advance`] runs until a target time: the
@@ -29,7 +31,7 @@ use super::fluid_kernels::{self as fk, binding, FluidParams, SphKernel, FS_LOG, 
 use super::params::WORKGROUP;
 use super::pipeline::Pipe;
 use super::GpuContext;
-use crate::backend::cpu_fluid::{Exclusion, FluidKind, FluidSettings};
+use crate::backend::cpu_fluid::{Exclusion, FluidKind, FluidSettings, Integrator, VerletPrevious};
 use crate::backend::fluid::FluidState;
 use crate::stages::sph::{DensityDiffusion, KernelKind, Viscosity};
 use std::sync::Arc;
@@ -51,6 +53,7 @@ enum Stage {
     Dt,
     Predictor,
     Corrector,
+    Verlet,
 }
 
 /// What a [`GpuFluid::sync`] found on the device.
@@ -95,6 +98,10 @@ pub struct GpuFluid {
     /// Exclusions restored by [`GpuFluid::restore`] (their step on the
     /// device is unknown; empty otherwise).
     prior_exclusions: Vec<Option<(Exclusion, f64)>>,
+    /// Verlet: the buffers one step back (vel0, rho0) hold the state of the
+    /// step before (false at the start, after a restore without them, or
+    /// after new velocities: the next step first copies the current state).
+    primed: bool,
 }
 
 /// Word of the device's fluid state that counts the steps (FS_STEPS of sph_common.wgsl).
@@ -294,9 +301,17 @@ impl GpuFluid {
             (Stage::CellSort, fk::SPH_CELL_SORT, Vec::new()),
             (Stage::Interaction, fk::SPH_INTERACTION, with(sps_c)),
             (Stage::Dt, fk::SPH_DT, Vec::new()),
-            (Stage::Predictor, fk::SPH_INTEGRATE, with(&[])),
-            (Stage::Corrector, fk::SPH_INTEGRATE, with(&[("CORRECTOR", 1.0)])),
         ];
+        // Only the update of the case's integrator is built.
+        match set.integrator {
+            Integrator::Symplectic => {
+                wanted.push((Stage::Predictor, fk::SPH_INTEGRATE, with(&[])));
+                wanted.push((Stage::Corrector, fk::SPH_INTEGRATE, with(&[("CORRECTOR", 1.0)])));
+            }
+            Integrator::Verlet { steps } => {
+                wanted.push((Stage::Verlet, fk::SPH_VERLET, with(&[("VERLET_STEPS", f64::from(steps.max(1)))])));
+            }
+        }
         if sps {
             wanted.insert(4, (Stage::Sps, fk::SPH_SPS, with(&[])));
         }
@@ -332,6 +347,7 @@ impl GpuFluid {
             bytes,
             solid_range,
             prior_exclusions: Vec::new(),
+            primed: false,
         };
         f.arm(f32::INFINITY);
         Ok(f)
@@ -392,8 +408,9 @@ impl GpuFluid {
         self.bytes + self.params_buf.size()
     }
 
-    /// Names of the kernels built (stage file names; `sph_integrate` twice:
-    /// predictor and corrector).
+    /// Names of the kernels built (stage file names; with the symplectic
+    /// step `sph_integrate` twice: predictor and corrector; with Verlet
+    /// `sph_verlet` instead).
     pub fn built_kernels(&self) -> Vec<&'static str> {
         self.pipes.iter().map(|(s, _)| stage_kernel(*s).name).collect()
     }
@@ -469,15 +486,47 @@ impl GpuFluid {
         self.ctx.queue.submit([enc.finish()]);
     }
 
+    fn verlet(&self) -> bool {
+        matches!(self.set.integrator, Integrator::Verlet { .. })
+    }
+
+    /// Verlet: before a step, when the buffers one step back do not hold
+    /// the state of the step before, copies the current velocities and
+    /// densities into them (DualSPHysics' VelrhopM1 = Velrhop at the start).
+    fn prime(&mut self) {
+        if !self.verlet() || self.primed {
+            return;
+        }
+        let mut enc = self.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("verlet prime"),
+        });
+        let n = self.n as u64;
+        enc.copy_buffer_to_buffer(self.buf(binding::VEL), 0, self.buf(binding::VEL0), 0, 8 * n);
+        enc.copy_buffer_to_buffer(self.buf(binding::RHO), 0, self.buf(binding::RHO0), 0, 4 * n);
+        self.ctx.queue.submit([enc.finish()]);
+        self.primed = true;
+    }
+
+    /// Records the update of a step after its dt (predictor, interaction,
+    /// corrector; or the Verlet update).
+    fn record_update(&self, pass: &mut wgpu::ComputePass<'_>) {
+        if self.verlet() {
+            self.dispatch(pass, Stage::Verlet);
+        } else {
+            self.dispatch(pass, Stage::Predictor);
+            self.record_interaction(pass);
+            self.dispatch(pass, Stage::Corrector);
+        }
+    }
+
     /// Records `k` steps in one compute pass and submits them (no wait).
     fn submit_steps(&mut self, k: usize) {
+        self.prime();
         self.submit_pass("sph steps", |pass| {
             for _ in 0..k {
                 self.record_interaction(pass);
                 self.dispatch(pass, Stage::Dt);
-                self.dispatch(pass, Stage::Predictor);
-                self.record_interaction(pass);
-                self.dispatch(pass, Stage::Corrector);
+                self.record_update(pass);
             }
         });
         self.queued += k;
@@ -554,7 +603,7 @@ impl GpuFluid {
         Ok(())
     }
 
-    /// One symplectic step, waiting for it; returns the step used. `Err`
+    /// One step, waiting for it; returns the step used. `Err`
     /// when dt falls below DtMin (the state is then left as it was).
     pub fn step(&mut self) -> Result<f64, String> {
         let before = self.steps();
@@ -614,6 +663,7 @@ impl GpuFluid {
         self.sync()?;
         let v: Vec<[f32; 2]> = vel.iter().map(|v| [v[0] as f32, v[1] as f32]).collect();
         self.ctx.queue.write_buffer(self.buf(binding::VEL), 0, bytemuck::cast_slice(&v));
+        self.primed = false;
         Ok(())
     }
 
@@ -662,6 +712,20 @@ impl GpuFluid {
         q.write_buffer(self.buf(binding::RHO), 0, bytemuck::cast_slice(&rho32));
         q.write_buffer(self.buf(binding::INFO), 0, bytemuck::cast_slice(&info));
         q.write_buffer(self.buf(binding::FSTATE), 0, bytemuck::cast_slice(&words));
+        self.primed = false;
+        if let (Some(p), true) = (&state.previous, self.verlet()) {
+            if p.vel.len() != n || p.rho.len() != n {
+                return Err(format!(
+                    "the checkpoint's Verlet state holds {} particles, the case {n}",
+                    p.vel.len()
+                ));
+            }
+            let v: Vec<[f32; 2]> = p.vel.iter().map(|v| [v[0] as f32, v[1] as f32]).collect();
+            let r: Vec<f32> = p.rho.iter().map(|r| (r - rho0) as f32).collect();
+            q.write_buffer(self.buf(binding::VEL0), 0, bytemuck::cast_slice(&v));
+            q.write_buffer(self.buf(binding::RHO0), 0, bytemuck::cast_slice(&r));
+            self.primed = true;
+        }
         self.time = counters.0;
         self.times = vec![counters.0; counters.1 as usize];
         self.last_dt = counters.2;
@@ -730,11 +794,11 @@ impl GpuFluid {
         }
     }
 
-    /// One symplectic step whose dt is `choose(variable dt)` (at most the
-    /// variable dt), as `CpuFluid::step_with`: the first interaction and the
+    /// One step whose dt is `choose(variable dt)` (at most the variable
+    /// dt), as `CpuFluid::step_with`: the first interaction and the
     /// variable dt run and are read back (one small readback), the host
     /// writes the chosen dt to the device, then predictor, interaction and
-    /// corrector run. The host's time advances by the chosen dt in f64 (the
+    /// corrector (or the Verlet update) run. The host's time advances by the chosen dt in f64 (the
     /// device steps with it rounded to f32). `Err` when dt falls below DtMin.
     pub fn step_with(&mut self, choose: impl FnOnce(f64) -> f64) -> Result<f64, String> {
         if self.queued > 0 {
@@ -744,6 +808,7 @@ impl GpuFluid {
             return Err(e.clone());
         }
         self.arm(f32::INFINITY);
+        self.prime();
         self.submit_pass("sph dt", |pass| {
             self.record_interaction(pass);
             self.dispatch(pass, Stage::Dt);
@@ -772,11 +837,7 @@ impl GpuFluid {
             4 * (FS_LOG + (steps - 1) % LOG_CAP) as u64,
             bytemuck::bytes_of(&dt32.to_bits()),
         );
-        self.submit_pass("sph step", |pass| {
-            self.dispatch(pass, Stage::Predictor);
-            self.record_interaction(pass);
-            self.dispatch(pass, Stage::Corrector);
-        });
+        self.submit_pass("sph step", |pass| self.record_update(pass));
         self.queued += 1;
         let t0 = self.time;
         self.sync()?;
@@ -833,7 +894,21 @@ impl GpuFluid {
                 ))
             })
             .collect();
-        FluidState { pos, vel, rho, excluded }
+        let previous = (self.verlet() && self.primed).then(|| {
+            let (vb, rb) = (self.buf(binding::VEL0).clone(), self.buf(binding::RHO0).clone());
+            let b = self.read(&[(&vb, 0, 8 * n), (&rb, 0, 4 * n)]);
+            VerletPrevious {
+                vel: v2(&b[0]).iter().map(|v| [v[0] as f64, v[1] as f64]).collect(),
+                rho: bytemuck::cast_slice::<u8, f32>(&b[1]).iter().map(|&r| r as f64 + rho0).collect(),
+            }
+        });
+        FluidState {
+            pos,
+            vel,
+            rho,
+            excluded,
+            previous,
+        }
     }
 
     /// Total momentum \[kg m/s\] and kinetic energy \[J\] of the active fluid
@@ -929,6 +1004,7 @@ fn stage_kernel(s: Stage) -> SphKernel {
         Stage::Interaction => fk::SPH_INTERACTION,
         Stage::Dt => fk::SPH_DT,
         Stage::Predictor | Stage::Corrector => fk::SPH_INTEGRATE,
+        Stage::Verlet => fk::SPH_VERLET,
     }
 }
 

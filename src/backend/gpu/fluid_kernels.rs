@@ -19,11 +19,11 @@ pub mod binding {
     pub const MASS: u32 = 3;
     /// Kind (bit 0 fluid), exclusion (bits 1-2), step of the exclusion (bits 3-31).
     pub const INFO: u32 = 4;
-    /// Positions at the start of the step.
+    /// Positions at the start of the step (symplectic).
     pub const POS0: u32 = 5;
-    /// Velocities at the start of the step.
+    /// Velocities at the start of the step (symplectic) or one step back (Verlet).
     pub const VEL0: u32 = 6;
-    /// Density offsets at the start of the step.
+    /// Density offsets at the start of the step (symplectic) or one step back (Verlet).
     pub const RHO0: u32 = 7;
     /// Tait pressures of the last cell-list build.
     pub const PRESS: u32 = 8;
@@ -174,6 +174,23 @@ pub const SPH_INTEGRATE: SphKernel = SphKernel {
     ],
 };
 
+/// Verlet step (leapfrog, or Euler every `VERLET_STEPS`) with the exclusions.
+pub const SPH_VERLET: SphKernel = SphKernel {
+    name: "sph_verlet",
+    body: include_str!("../../../kernels/sph_verlet.wgsl"),
+    bindings: &[
+        (POS, W),
+        (VEL, W),
+        (RHO, W),
+        (INFO, W),
+        (VEL0, W),
+        (RHO0, W),
+        (ACE, R),
+        (FSTATE, W),
+        (IMPULSE, W),
+    ],
+};
+
 /// Every fluid kernel (for validation).
 pub const ALL: &[SphKernel] = &[
     SPH_CELLS,
@@ -184,6 +201,7 @@ pub const ALL: &[SphKernel] = &[
     SPH_INTERACTION,
     SPH_DT,
     SPH_INTEGRATE,
+    SPH_VERLET,
 ];
 
 /// Words of the device state before the dt log (`FS_LOG` in sph_common.wgsl).
