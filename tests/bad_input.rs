@@ -1148,10 +1148,10 @@ fn bad_dualsphysics_gauges_and_options() {
             "floating bodies are not offered",
         ),
         (
-            "ds/motion",
-            "<geometry>",
-            "<motion><objreal ref=\"0\" /></motion>\n        <geometry>",
-            "moving boundaries",
+            "ds/motion_file",
+            "</casedef>",
+            "<motion><objreal ref=\"0\"><begin mov=\"1\" start=\"0\" /><mvfile id=\"1\" duration=\"1\"><file name=\"m.csv\" fields=\"2\" fieldtime=\"0\" fieldx=\"1\" /></mvfile></objreal></motion>\n    </casedef>",
+            "movements read from a file are not offered",
         ),
         (
             "ds/stl",
@@ -1207,4 +1207,55 @@ fn a_fluid_case_without_step_algorithm_is_warned() {
         ],
     );
     assert!(d.join("out/case.xml").exists());
+}
+
+/// Bad `<motion>` (DualSPHysics moving boundaries): one line naming the
+/// element and what was expected.
+#[test]
+fn bad_motion() {
+    const DS: &str = include_str!("../xml_cases/dam_break/DamBreakDS_Def.xml");
+    let with = |motion: &str| DS.replacen("</casedef>", &format!("<motion>{motion}</motion>\n    </casedef>"), 1);
+    let good = r#"<objreal ref="0"><begin mov="1" start="0" /><mvrect id="1" duration="1"><vel x="0.1" y="0" z="0" /></mvrect></objreal>"#;
+    // (test, motion, the text on the line of the error, message)
+    for (test, motion, needle, says) in [
+        ("motion/fluid_ref", good.replace(r#"ref="0""#, r#"ref="7""#), "<objreal", "ref = 7 is not a boundary group"),
+        ("motion/no_begin", good.replace(r#"<begin mov="1" start="0" />"#, ""), "<objreal", "missing <begin mov start>"),
+        ("motion/bad_mov", good.replace(r#"mov="1""#, r#"mov="2""#), "<begin", "mov = 2: no movement of this object has that id"),
+        ("motion/bad_next", good.replace(r#"duration="1""#, r#"duration="1" next="5""#), "<mvrect", "next = 5: no movement"),
+        ("motion/zero_duration", good.replace(r#"duration="1""#, r#"duration="0""#), "<mvrect", "duration = 0: a movement lasts a positive time"),
+        ("motion/no_vel", good.replace(r#"<vel x="0.1" y="0" z="0" />"#, ""), "<mvrect", "missing child element <vel>"),
+        ("motion/twice", format!("{good}{good}"), "<objreal", "is moved by an earlier <objreal>"),
+        (
+            "motion/axis",
+            r#"<objreal ref="0"><begin mov="1" start="0" /><mvrot id="1" duration="1"><vel ang="10" /><axisp1 x="0" y="0" z="0" /><axisp2 x="0" y="0" z="1" /></mvrot></objreal>"#.to_string(),
+            "<axisp2",
+            "is not along y",
+        ),
+        (
+            "motion/nested",
+            r#"<obj><objreal ref="0" /></obj>"#.to_string(),
+            "<obj>",
+            "<obj> (a motion group without particles",
+        ),
+        (
+            "motion/units",
+            good.replace(r#"duration="1""#, r#"duration="1" anglesunits="grad""#),
+            "<mvrect",
+            "anglesunits = 'grad': expected degrees or radians",
+        ),
+    ] {
+        let text = with(&motion);
+        let (input, _, line) = gencase_fails(test, "bad.xml", &text, &[]);
+        // The motion is one line of the file: every element of it is there.
+        assert!(motion.contains(needle.trim_start_matches('<')), "{test}");
+        assert_says(&line, &[&at(&input, line_of(&text, "<motion>")), says]);
+    }
+    // A fluid-less case, and a coupled one, refuse <motion>.
+    let solid = edit("</casedef>", &format!("<motion>{good}</motion>\n    </casedef>"));
+    let (_, _, line) = gencase_fails("motion/no_fluid", "bad.xml", &solid, &[]);
+    assert_says(&line, &["<motion>", "the geometry draws no fluid"]);
+    let boxc = include_str!("../xml_cases/fsi_momentum/Box_Def.xml");
+    let text = boxc.replacen("</casedef>", &format!("<motion>{good}</motion>\n    </casedef>"), 1);
+    let (_, _, line) = gencase_fails("motion/coupled", "bad.xml", &text, &[]);
+    assert_says(&line, &["<motion>", "with an LPM solid"]);
 }

@@ -182,6 +182,65 @@ fn verlet_step_settles_the_tank_and_gives_the_symplectic_dam_break_front() {
     assert!((nv / ns - 1.0).abs() < 0.02, "{nv} Verlet steps against {ns} symplectic");
 }
 
+/// Wave height of a surface-elevation series (rows: time, then columns):
+/// the mean over the periods of length `period` in [t0, t1) of crest minus
+/// trough, the mean level, and the mean time between up-crossings of that
+/// level.
+fn waves(g: &[Vec<f64>], col: usize, t0: f64, t1: f64, period: f64) -> (f64, f64, f64) {
+    let n = ((t1 - t0) / period).round() as usize;
+    let heights: Vec<f64> = (0..n)
+        .map(|k| {
+            let (a, b) = (t0 + k as f64 * period, t0 + (k + 1) as f64 * period);
+            let z: Vec<f64> = g.iter().filter(|r| r[0] >= a && r[0] < b).map(|r| r[col]).collect();
+            z.iter().cloned().fold(f64::MIN, f64::max) - z.iter().cloned().fold(f64::MAX, f64::min)
+        })
+        .collect();
+    let w: Vec<&Vec<f64>> = g.iter().filter(|r| r[0] >= t0 && r[0] < t1).collect();
+    let mean = w.iter().map(|r| r[col]).sum::<f64>() / w.len() as f64;
+    let ups: Vec<f64> = w
+        .windows(2)
+        .filter(|p| p[0][col] < mean && p[1][col] >= mean)
+        .map(|p| p[0][0] + (mean - p[0][col]) / (p[1][col] - p[0][col]) * (p[1][0] - p[0][0]))
+        .collect();
+    let t_up = (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64;
+    (heights.iter().sum::<f64>() / n as f64, mean, t_up)
+}
+
+/// A piston wavemaker (DualSPHysics `<motion>`, `mvrectsinu`;
+/// `xml_cases/wavemaker`) at its CI size dp = 0.02 m, to 5 s: the waves at
+/// x = 0.8 and 1.2 m over t = 2-5 s (the developed train, before the
+/// reflection from the end wall) have the piston's period within 3 %, a
+/// mean level within dp/2 of the still water (mass kept) and a height
+/// within 20 % of linear wavemaker theory's H = 0.0520 m (measured -11 % to
+/// -14 % at this dp, closer at dp = 0.01 m: docs/VALIDATION.md). A piston
+/// that did not move, or moved at another amplitude or frequency, fails.
+#[test]
+fn piston_wavemaker_makes_the_waves_of_linear_theory() {
+    let d = pipeline(
+        "xml_cases/wavemaker/Wavemaker_Def.xml",
+        "wavemaker",
+        &[],
+        &["--threads", "2", "--time-max", "5"],
+    );
+    let summary = std::fs::read_to_string(d.join("Run.summary")).unwrap();
+    assert!(summary.contains("excluded 0 "), "no particle leaves the flume: {summary}");
+    let reference = csv(&root().join("xml_cases/wavemaker/reference.csv"));
+    let h_theory = reference[0][1];
+    assert!((h_theory - 0.05196).abs() < 1e-4, "reference.csv: H = {h_theory}");
+    let g = csv(&d.join("Gauges.csv"));
+    for (col, x) in [(2, 0.8), (4, 1.2)] {
+        let (h, level, t) = waves(&g, col, 2.0, 5.0, 1.0);
+        println!(
+            "wavemaker dp = 0.02 m, x = {x} m, t = 2-5 s: H = {h:.4} m ({:+.1} % of linear theory's {h_theory:.4} m), mean level {level:.4} m, period {t:.4} s; {}",
+            100.0 * (h / h_theory - 1.0),
+            summary_value(&d, "wall_s")
+        );
+        assert!((t - 1.0).abs() < 0.03, "x = {x}: period {t} s");
+        assert!((level - 0.3).abs() < 0.01, "x = {x}: mean level {level} m");
+        assert!((h / h_theory - 1.0).abs() < 0.2, "x = {x}: H = {h} m against {h_theory} m");
+    }
+}
+
 /// The DualSPHysics way of drawing the tank (`<boxfill>` faces for the three
 /// wall layers, `<fillbox>` with `<modefill>void</modefill>` for the water)
 /// gives the same particles as solid boxes and carving, byte for byte.

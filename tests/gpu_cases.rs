@@ -149,3 +149,77 @@ fn tank_on_the_gpu_matches_the_cpu() {
     );
     assert!(gpu.join("vtk/PartFluid_0005.vtu").exists(), "6 fluid snapshots");
 }
+
+/// The piston wavemaker (a moving boundary, DualSPHysics <motion>) on the
+/// GPU against the CPU over its first 0.05 s (300 Verlet steps): the same
+/// steps (within one), the momentum and kinetic energy of the water within
+/// 5e-3 (measured 2.1e-3 and 6.6e-4: the piston's impulsive start fills
+/// the water with pressure waves, in which the f32 positions of a 4 m
+/// flume, 4.8e-7 m apart at its far end, leave velocity differences of
+/// 4e-4 m/s after 180 steps; the symplectic step gives 7e-4 and 1e-4), and
+/// the piston where its motion law puts it, x0 + A sin(2 pi t), on both.
+#[test]
+fn moving_piston_on_the_gpu_matches_the_cpu() {
+    if skip() {
+        return;
+    }
+    let case = "xml_cases/wavemaker/Wavemaker_Def.xml";
+    let extra = |b: &'static str| ["--backend", b, "--time-max", "0.05"];
+    let cpu = pipeline(case, "piston_gpu_case_cpu", &[], &extra("cpu"));
+    let gpu = pipeline(case, "piston_gpu_case_gpu", &[], &extra("gpu"));
+    let (sc, sg): (i64, i64) = (
+        summary_value(&cpu, "steps").parse().unwrap(),
+        summary_value(&gpu, "steps").parse().unwrap(),
+    );
+    let last = |d: &Path| csv(&d.join("RunFluid.csv")).last().unwrap().clone();
+    let (rc, rg) = (last(&cpu), last(&gpu));
+    let piston = |d: &Path| {
+        let r = lpmsph::io::restart::read(d).unwrap();
+        let fl = r.fluid.unwrap();
+        let parts = lpmsph::io::particle_file::read(&d.join("particles.lpm")).unwrap();
+        let nf = parts.fluid.len();
+        let moved: Vec<[f64; 2]> = (0..parts.walls.len())
+            .filter(|&j| parts.walls.mk[j] == 10)
+            .map(|j| {
+                [
+                    fl.state.pos[nf + j][0] - parts.walls.pos[j][0],
+                    fl.state.pos[nf + j][1] - parts.walls.pos[j][1],
+                ]
+            })
+            .collect();
+        (fl.counters.0, moved)
+    };
+    let ((tc, pc), (tg, pg)) = (piston(&cpu), piston(&gpu));
+    println!(
+        "piston to 0.05 s: {sc} CPU steps, {sg} GPU steps; momentum x {:.6e} / {:.6e} kg/s, kinetic energy {:.6e} / {:.6e} J/m; piston displacement {:?} at {tc} s / {:?} at {tg} s",
+        rc[4], rg[4], rc[3], rg[3], pc[0], pg[0]
+    );
+    assert!((sc - sg).abs() <= 1, "steps {sc} vs {sg}");
+    for (k, what) in [(3, "kinetic energy"), (4, "momentum x")] {
+        assert!(
+            rc[k] > 0.0 && ((rg[k] - rc[k]) / rc[k]).abs() < 5e-3,
+            "{what} {} vs {}",
+            rg[k],
+            rc[k]
+        );
+    }
+    assert!(
+        pc.len() == 75 && pc.len() == pg.len(),
+        "{} and {} piston particles",
+        pc.len(),
+        pg.len()
+    );
+    let law = |t: f64| 0.02 * (2.0 * std::f64::consts::PI * t).sin();
+    for (c, g) in pc.iter().zip(&pg) {
+        assert!(
+            (c[0] - law(tc)).abs() < 1e-7 && c[1] == 0.0,
+            "CPU piston moved by {c:?}, the law {}",
+            law(tc)
+        );
+        assert!(
+            (g[0] - law(tg)).abs() < 1e-6 && g[1].abs() < 1e-6,
+            "GPU piston moved by {g:?}, the law {}",
+            law(tg)
+        );
+    }
+}

@@ -188,6 +188,23 @@ fn restart_continues_a_verlet_fluid_run_bit_for_bit() {
     assert_same_outputs(&a, &b);
 }
 
+/// A run with a moving boundary (DualSPHysics <motion>: the piston of
+/// xml_cases/wavemaker) continues bit for bit: the piston's place comes
+/// from its motion law at every step, the fluid from the checkpoint.
+#[test]
+fn restart_continues_a_moving_boundary_run_bit_for_bit() {
+    let (a, b) = straight_and_restarted(
+        "xml_cases/wavemaker/Wavemaker_Def.xml",
+        "restart_motion",
+        &[],
+        &["--backend", "cpu", "--threads", "1"],
+        "0.25",
+        "0.5",
+        leftovers,
+    );
+    assert_same_outputs(&a, &b);
+}
+
 #[test]
 fn restart_keeps_the_rows_of_gauges_with_intervals_of_their_own() {
     // DamBreakDS_Def.xml: one gauge at every output (10 ms), one every 5 ms

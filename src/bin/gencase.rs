@@ -142,10 +142,26 @@ fn run(args: &Args) -> Result<(), String> {
                 f.constants.cfl * r.h / r.c0
             );
         }
-        if !all.walls.is_empty() {
+        let motion = case.fluid.as_ref().map_or(&[][..], |f| &f.motion[..]);
+        for o in motion {
+            let n = all.walls.mk.iter().filter(|&&m| m == o.mk).count();
             lpmsph::say!(
-                "  {} wall particles (fixed; {})",
+                "  {n} wall particles of mk {} move (<motion>: {} movement(s) from t = {} s)",
+                o.mk,
+                o.moves.len(),
+                o.start
+            );
+        }
+        if !all.walls.is_empty() {
+            let moving = all.walls.mk.iter().filter(|&&m| motion.iter().any(|o| o.mk == m)).count();
+            lpmsph::say!(
+                "  {} wall particles ({}; {})",
                 all.walls.len(),
+                if moving == 0 {
+                    "fixed".to_string()
+                } else {
+                    format!("{} fixed, {moving} moving", all.walls.len() - moving)
+                },
                 if !all.fluid.is_empty() {
                     "the fluid's dynamic boundary"
                 } else if case.collision.is_some() {

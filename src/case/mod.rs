@@ -5,6 +5,7 @@ pub mod error;
 pub mod expr;
 pub mod fluid;
 pub mod model;
+pub mod motion;
 pub mod parse;
 pub mod references;
 pub mod xml;

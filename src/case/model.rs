@@ -763,6 +763,8 @@ pub struct FluidSetup {
     /// DualSPHysics `<simulationdomain>`: the box outside which fluid
     /// particles are excluded (default: pointmin .. pointmax).
     pub simulation_domain: Option<SimulationDomain>,
+    /// Moving boundary groups (DualSPHysics `<motion>`).
+    pub motion: Vec<super::motion::MotionObject>,
 }
 
 /// `<parameters><simulationdomain>` (DualSPHysics): each bound of the

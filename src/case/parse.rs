@@ -153,7 +153,6 @@ impl Ctx<'_> {
 fn not_offered(name: &str) -> Option<&'static str> {
     Some(match name {
         "floatings" => "DualSPHysics floating bodies are not offered here (a moving solid is an LPM <solid>)",
-        "motion" => "moving boundaries (DualSPHysics <motion>) are not offered here: walls are fixed",
         "drawfilestl" | "drawfileply" | "drawfilevtk" | "drawfilecsv" => {
             "geometry from files (STL, PLY, VTK, CSV) is not offered here: draw with <drawbox>, <drawpolygon>, <drawcircle>"
         }
@@ -284,6 +283,7 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             "boundaries",
             "collisions",
             "initials",
+            "motion",
         ],
     )?;
 
@@ -1003,7 +1003,30 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                 .to_string(),
             );
         }
+        let motion = match cx.one_child(casedef, "motion")? {
+            None => Vec::new(),
+            Some(m) => {
+                let mks = |bound: bool| -> Vec<u32> {
+                    commands
+                        .iter()
+                        .filter_map(|c| match c {
+                            Command::SetMkBound { mk } if bound => Some(*mk),
+                            Command::SetMkFluid { mk } if !bound => Some(*mk),
+                            _ => None,
+                        })
+                        .collect()
+                };
+                if !no_solid {
+                    return Err(cx.err(
+                        m,
+                        "<motion> with an LPM solid: moving boundaries are offered in fluid-only cases (the solid's particles are the fluid's moving boundary in a coupled case)".into(),
+                    ));
+                }
+                super::motion::parse_motion(&cx, m, &mks(true), &mks(false))?
+            }
+        };
         Some(FluidSetup {
+            motion,
             constants: fluid_constants,
             options,
             gauges: gauges.clone(),
@@ -1011,6 +1034,12 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             simulation_domain,
         })
     } else {
+        if let Some(m) = cx.one_child(casedef, "motion")? {
+            return Err(cx.err(
+                m,
+                "<motion> moves boundaries of a fluid, but the geometry draws no fluid (<setmkfluid>)".into(),
+            ));
+        }
         if let Some(e) = sph_given.first().copied().or(constants_el) {
             return Err(cx.err(
                 e,

@@ -238,6 +238,20 @@ pub fn build_case_particles(case: &Case) -> Result<CaseParticles, CaseError> {
             SiteKind::Solid => {}
         }
     }
+    // Moving boundary groups (<motion>) after the fixed walls, each group
+    // in its order: the fluid's backends hold them as one contiguous range.
+    if let Some(f) = case.fluid.as_ref().filter(|f| !f.motion.is_empty()) {
+        let moving = |mk: u32| f.motion.iter().any(|o| o.mk == mk);
+        let order: Vec<usize> = (0..walls.mk.len())
+            .filter(|&i| !moving(walls.mk[i]))
+            .chain((0..walls.mk.len()).filter(|&i| moving(walls.mk[i])))
+            .collect();
+        walls = WallParticles {
+            pos: order.iter().map(|&i| walls.pos[i]).collect(),
+            cell: order.iter().map(|&i| walls.cell[i]).collect(),
+            mk: order.iter().map(|&i| walls.mk[i]).collect(),
+        };
+    }
     let solid = if sites.iter().any(|s| s.kind == SiteKind::Solid) {
         solid_from_sites(case, &sites)?
     } else {

@@ -144,8 +144,15 @@ pub fn build(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidResolved
         kind.push(FluidKind::Fluid);
         pos.push(*p);
     }
-    for p in &all.walls.pos {
-        kind.push(FluidKind::Bound);
+    // Walls of a moving group (<motion>; after the fixed ones, see
+    // gen::fill) are moving DBC particles: the run sets their place and
+    // velocity at every step (MovingWalls).
+    for (p, mk) in all.walls.pos.iter().zip(&all.walls.mk) {
+        kind.push(if f.motion.iter().any(|o| o.mk == *mk) {
+            FluidKind::Solid
+        } else {
+            FluidKind::Bound
+        });
         pos.push(*p);
     }
     // The LPM solid of a coupled case: moving DBC dummies (paper Eq. 18-20).
@@ -184,6 +191,9 @@ pub struct FluidOutputs {
     force_walls: Vec<Vec<usize>>,
     /// Mk of every fluid-side particle (fluid, walls, solid).
     mk: Vec<u32>,
+    /// The solid dummies are moving walls (a fluid-only run), written with
+    /// the walls in the fluid's snapshots.
+    dummies_are_walls: bool,
     nf: usize,
     eps: f64,
 }
@@ -283,6 +293,7 @@ impl FluidOutputs {
                     .collect()
             }),
             mk,
+            dummies_are_walls: all.solid.is_empty(),
             nf: all.fluid.len(),
             eps: 1e-12 * case.exec.time_max,
         })
@@ -386,8 +397,10 @@ impl FluidOutputs {
         let err = |e: std::io::Error| format!("{}: {e}", self.out.display());
         let k = self.pvd.len();
         let name = format!("vtk/PartFluid_{k:04}.vtu");
+        // Solid dummies are the LPM solid (written in its own snapshot) in
+        // a coupled run, and moving walls in a fluid-only one.
         let idx: Vec<usize> = (0..fl.len())
-            .filter(|&i| fl.is_active(i) && fl.kind[i] != FluidKind::Solid)
+            .filter(|&i| fl.is_active(i) && (fl.kind[i] != FluidKind::Solid || self.dummies_are_walls))
             .collect();
         let pts: Vec<[f64; 3]> = idx.iter().map(|&i| [fl.pos[i][0], 0.0, fl.pos[i][1]]).collect();
         write_vtu(
@@ -502,6 +515,14 @@ impl Backend {
             Backend::Gpu(g) => g.as_ref(),
         }
     }
+
+    /// With moving walls: the backend whose moving range the run drives.
+    fn coupled_mut(&mut self) -> &mut dyn crate::backend::fluid::CoupledFluid {
+        match self {
+            Backend::Cpu(f) => f,
+            Backend::Gpu(g) => g.as_mut(),
+        }
+    }
 }
 
 /// Opens the GPU for a fluid-only run: `Ok(None)` when `auto` falls back to
@@ -573,6 +594,21 @@ pub fn run_fluid(
         fl.dyn_mut().restore(&r.state, r.counters)?;
     }
     log_fluid(case, f, all, &r);
+    let moving = MovingWalls::new(f, all);
+    if let Some(m) = &moving {
+        let (v, mk) = m.max_speed(case.exec.time_max);
+        log::info!(
+            "moving walls: {} particles of {} group(s), fastest {v:.4} m/s (mk {mk})",
+            m.len(),
+            f.motion.len()
+        );
+        if v > 0.1 * r.c0 {
+            log::warn!(
+                "moving walls: mk {mk} reaches {v:.3} m/s, above c0 / 10 = {:.3} m/s: the weakly compressible fluid needs c0 >= 10 |v_max| (raise coefsound or speedsound)",
+                0.1 * r.c0
+            );
+        }
+    }
     log::info!("stages: {}; backend: {describe}", crate::stages::StagePlan::for_case(case));
     let mut outputs = FluidOutputs::new(case, f, all, out, resume_fluid)?;
     let start = Instant::now();
@@ -628,8 +664,18 @@ pub fn run_fluid(
         } else {
             f64::INFINITY
         };
+        let stepped = match &moving {
+            // Moving walls: one step at a time, each from the walls' place
+            // and velocity at its start.
+            Some(m) => {
+                let b = fl.coupled_mut();
+                let (p, v) = m.at(b.time());
+                b.set_solid_motion(&p, &v).and_then(|_| b.step_with(&mut |dt| dt)).map(|_| ())
+            }
+            None => fl.dyn_mut().advance(target, if gpu { u64::MAX } else { 1 }).map(|_| ()),
+        };
         let b = fl.dyn_mut();
-        b.advance(target, if gpu { u64::MAX } else { 1 }).map_err(|e| {
+        stepped.map_err(|e| {
             format!(
                 "health check failed at step {}: {e}. Last good snapshot: {}",
                 b.steps(),
@@ -677,6 +723,64 @@ pub fn run_fluid(
         converged: None,
         residual: f64::NAN,
     })
+}
+
+/// The moving boundary groups of a fluid-only case (DualSPHysics
+/// `<motion>`): the wall particles of each moving group with their initial
+/// positions, in the order of the backend's moving range (the last walls).
+pub struct MovingWalls {
+    objects: Vec<crate::case::motion::MotionObject>,
+    /// Object and initial position of each moving particle.
+    parts: Vec<(usize, [f64; 2])>,
+}
+
+impl MovingWalls {
+    /// The moving walls of `f` among `all.walls` (None without `<motion>`).
+    pub fn new(f: &FluidSetup, all: &CaseParticles) -> Option<Self> {
+        if f.motion.is_empty() {
+            return None;
+        }
+        let parts = all
+            .walls
+            .mk
+            .iter()
+            .zip(&all.walls.pos)
+            .filter_map(|(mk, p)| f.motion.iter().position(|o| o.mk == *mk).map(|k| (k, *p)))
+            .collect();
+        Some(Self {
+            objects: f.motion.clone(),
+            parts,
+        })
+    }
+
+    /// Number of moving particles.
+    pub fn len(&self) -> usize {
+        self.parts.len()
+    }
+
+    /// True without moving particles (a group that draws none).
+    pub fn is_empty(&self) -> bool {
+        self.parts.is_empty()
+    }
+
+    /// Positions and velocities of the moving particles at time `t`.
+    pub fn at(&self, t: f64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+        let poses: Vec<_> = self.objects.iter().map(|o| o.pose_at(t)).collect();
+        self.parts.iter().map(|&(k, x0)| poses[k].point(x0)).unzip()
+    }
+
+    /// The largest speed of a moving particle up to `t_max` (sampled 2000
+    /// times), with its group.
+    pub fn max_speed(&self, t_max: f64) -> (f64, u32) {
+        self.objects
+            .iter()
+            .enumerate()
+            .map(|(k, o)| {
+                let pts: Vec<[f64; 2]> = self.parts.iter().filter(|p| p.0 == k).map(|p| p.1).collect();
+                (o.max_speed(&pts, t_max, 2000), o.mk)
+            })
+            .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a })
+    }
 }
 
 /// Logs the fluid's resolved constants.

@@ -1,0 +1,624 @@
+//! Moving boundaries: DualSPHysics' `<motion>` for a 2D (x-z) case. Each
+//! `<objreal ref="MK">` moves the wall particles of `<setmkbound mk="MK">`
+//! rigidly along a chain of movements (`<begin mov start [finish]>`, then
+//! each movement's `next`): `wait`, `mvrect`, `mvrectace`, `mvrot`,
+//! `mvrotace`, `mvrectsinu`, `mvrotsinu`, `mvnull`, with DualSPHysics'
+//! rules for what a movement takes from the one before (the velocity of an
+//! `mvrectace`/`mvrotace` without `<velini>`, the phase of a sinusoid
+//! without `<phase>`). Rotations are about an axis along y through
+//! `axisp1`, in GenCase's sense (a positive angle about +y turns x towards
+//! z, as `<rotateline>`).
+//!
+//! The pose of an object is a closed function of time ([`MotionObject::pose_at`]):
+//! the run places the moving particles at their pose and gives them its
+//! velocity at the start of every fluid step, so the motion does not drift
+//! with the number of steps and a restart continues it exactly.
+
+use super::model::Transform2;
+use super::parse::{Ctx, R};
+use super::xml::Element;
+
+/// One movement of a chain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Movement {
+    /// `id` in the file.
+    pub id: u32,
+    /// `duration` \[s\] (positive).
+    pub duration: f64,
+    /// Index (in [`MotionObject::moves`]) of the movement that follows, if any.
+    pub next: Option<usize>,
+    /// What it does.
+    pub kind: MoveKind,
+}
+
+/// What a movement does over its duration (angles in radians, angular
+/// velocities in rad/s, positive from +x towards +z).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MoveKind {
+    /// `wait`: at rest.
+    Wait,
+    /// `mvrect`: constant velocity (x, z) \[m/s\].
+    Rect {
+        /// Velocity.
+        vel: [f64; 2],
+    },
+    /// `mvrectace`: constant acceleration from `vel_ini`, or from the
+    /// velocity at the end of the movement before when `<velini>` is absent.
+    RectAce {
+        /// Acceleration \[m/s^2\].
+        ace: [f64; 2],
+        /// Initial velocity \[m/s\] (None: the one before's).
+        vel_ini: Option<[f64; 2]>,
+    },
+    /// `mvrot`: constant angular velocity about `centre`.
+    Rot {
+        /// Angular velocity.
+        omega: f64,
+        /// Point of the axis (x, z).
+        centre: [f64; 2],
+    },
+    /// `mvrotace`: constant angular acceleration about `centre`.
+    RotAce {
+        /// Angular acceleration \[rad/s^2\].
+        alpha: f64,
+        /// Initial angular velocity (None: the one before's).
+        omega_ini: Option<f64>,
+        /// Point of the axis (x, z).
+        centre: [f64; 2],
+    },
+    /// `mvrectsinu`: displacement ampl (sin(phase + 2 pi freq tau) - sin(phase)) per axis.
+    RectSinu {
+        /// Frequency \[Hz\] (x, z).
+        freq: [f64; 2],
+        /// Amplitude \[m\] (x, z).
+        ampl: [f64; 2],
+        /// Phase \[rad\] (None: the phase reached by the movement before).
+        phase: Option<[f64; 2]>,
+    },
+    /// `mvrotsinu`: angle ampl (sin(phase + 2 pi freq tau) - sin(phase)) about `centre`.
+    RotSinu {
+        /// Frequency \[Hz\].
+        freq: f64,
+        /// Amplitude \[rad\].
+        ampl: f64,
+        /// Phase \[rad\] (None: the phase reached by the movement before).
+        phase: Option<f64>,
+        /// Point of the axis (x, z).
+        centre: [f64; 2],
+    },
+    /// `mvnull`: ends the chain.
+    Null,
+}
+
+/// One moving group: `<objreal ref>` with its movements.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionObject {
+    /// The `<setmkbound>` group it moves.
+    pub mk: u32,
+    /// Source line of `<objreal>`.
+    pub line: usize,
+    /// `<begin start>` \[s\].
+    pub start: f64,
+    /// `<begin finish>` \[s\]: the motion stops there (None: never).
+    pub finish: Option<f64>,
+    /// Index of `<begin mov>` in `moves`.
+    pub first: usize,
+    /// The movements as written.
+    pub moves: Vec<Movement>,
+}
+
+/// The rigid motion of an object at one time: where a point of the
+/// initial configuration is, and how fast it moves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    /// Initial position -> position now.
+    pub map: Transform2,
+    /// Translational velocity now \[m/s\].
+    pub vel: [f64; 2],
+    /// Angular velocity now \[rad/s\] about `centre`.
+    pub omega: f64,
+    /// Centre of the rotation now.
+    pub centre: [f64; 2],
+}
+
+impl Pose {
+    /// Position and velocity now of the point at `x0` initially.
+    pub fn point(&self, x0: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+        let x = self.map.apply(x0);
+        let r = [x[0] - self.centre[0], x[1] - self.centre[1]];
+        (x, [self.vel[0] - self.omega * r[1], self.vel[1] + self.omega * r[0]])
+    }
+}
+
+/// What a movement hands to the next: the velocity, angular velocity and
+/// phases at its end (DualSPHysics' JMotionMovActive Vel, VelAng, Phase,
+/// PhaseUni).
+#[derive(Clone, Copy, Debug, Default)]
+struct Carry {
+    vel: [f64; 2],
+    omega: f64,
+    phase: [f64; 2],
+    phase_uni: f64,
+}
+
+fn rotation(angle: f64, c: [f64; 2]) -> Transform2 {
+    Transform2::rotation_about(angle.to_degrees(), c)
+}
+
+impl MotionObject {
+    /// The pose at time `t` \[s\]: at rest (identity) before `start`, then
+    /// the chain of movements, each for its duration, to `finish` or the
+    /// end of the chain, where the object stays.
+    pub fn pose_at(&self, t: f64) -> Pose {
+        let mut pose = Pose {
+            map: Transform2::IDENTITY,
+            vel: [0.0; 2],
+            omega: 0.0,
+            centre: [0.0; 2],
+        };
+        if t <= self.start {
+            return pose;
+        }
+        let finish = self.finish.unwrap_or(f64::INFINITY);
+        let mut carry = Carry::default();
+        let mut s = self.start;
+        let mut k = Some(self.first);
+        while let Some(i) = k {
+            let m = &self.moves[i];
+            let end = (s + m.duration).min(finish);
+            let tau = t.min(end) - s;
+            let now = t < end;
+            let mut c = Carry::default();
+            let step = match m.kind {
+                MoveKind::Null => return pose_at_rest(pose),
+                MoveKind::Wait => Transform2::IDENTITY,
+                MoveKind::Rect { vel } => {
+                    c.vel = vel;
+                    Transform2::translation([vel[0] * tau, vel[1] * tau])
+                }
+                MoveKind::RectAce { ace, vel_ini } => {
+                    let v0 = vel_ini.unwrap_or(carry.vel);
+                    c.vel = [v0[0] + ace[0] * tau, v0[1] + ace[1] * tau];
+                    Transform2::translation([v0[0] * tau + 0.5 * ace[0] * tau * tau, v0[1] * tau + 0.5 * ace[1] * tau * tau])
+                }
+                MoveKind::Rot { omega, centre } => {
+                    c.omega = omega;
+                    pose.centre = centre;
+                    rotation(omega * tau, centre)
+                }
+                MoveKind::RotAce { alpha, omega_ini, centre } => {
+                    let w0 = omega_ini.unwrap_or(carry.omega);
+                    c.omega = w0 + alpha * tau;
+                    pose.centre = centre;
+                    rotation(w0 * tau + 0.5 * alpha * tau * tau, centre)
+                }
+                MoveKind::RectSinu { freq, ampl, phase } => {
+                    let ph0 = phase.unwrap_or(carry.phase);
+                    let mut d = [0.0; 2];
+                    for a in 0..2 {
+                        if ampl[a] != 0.0 {
+                            let w = 2.0 * std::f64::consts::PI * freq[a];
+                            c.phase[a] = ph0[a] + w * tau;
+                            d[a] = ampl[a] * (c.phase[a].sin() - ph0[a].sin());
+                            c.vel[a] = ampl[a] * w * c.phase[a].cos();
+                        } else {
+                            c.phase[a] = ph0[a];
+                        }
+                    }
+                    Transform2::translation(d)
+                }
+                MoveKind::RotSinu { freq, ampl, phase, centre } => {
+                    let ph0 = phase.unwrap_or(carry.phase_uni);
+                    let w = 2.0 * std::f64::consts::PI * freq;
+                    c.phase_uni = ph0 + w * tau;
+                    c.omega = ampl * w * c.phase_uni.cos();
+                    pose.centre = centre;
+                    rotation(ampl * (c.phase_uni.sin() - ph0.sin()), centre)
+                }
+            };
+            pose.map = step.then_apply(&pose.map);
+            if now {
+                // A sinusoid's velocity is its derivative; the others' is
+                // what they hand on.
+                pose.vel = if matches!(m.kind, MoveKind::Rot { .. } | MoveKind::RotAce { .. } | MoveKind::RotSinu { .. }) {
+                    [0.0; 2]
+                } else {
+                    c.vel
+                };
+                pose.omega = c.omega;
+                return pose;
+            }
+            if end >= finish {
+                break;
+            }
+            // The sinusoids hand on their phase, not a velocity (DualSPHysics
+            // resets Vel and VelAng for them).
+            if matches!(m.kind, MoveKind::RectSinu { .. }) {
+                c.vel = [0.0; 2];
+            }
+            if matches!(m.kind, MoveKind::RotSinu { .. }) {
+                c.omega = 0.0;
+            }
+            carry = c;
+            s = end;
+            k = m.next;
+        }
+        pose_at_rest(pose)
+    }
+
+    /// The largest speed of the object's points at `pts` (their initial
+    /// positions), sampled over [0, `t_max`] at `samples` times (for the
+    /// set-up's check against the speed of sound).
+    pub fn max_speed(&self, pts: &[[f64; 2]], t_max: f64, samples: usize) -> f64 {
+        (0..=samples)
+            .map(|k| {
+                let p = self.pose_at(t_max * k as f64 / samples as f64);
+                pts.iter()
+                    .map(|&x| {
+                        let v = p.point(x).1;
+                        v[0].hypot(v[1])
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+fn pose_at_rest(mut p: Pose) -> Pose {
+    p.vel = [0.0; 2];
+    p.omega = 0.0;
+    p
+}
+
+/// Reads `<motion>` (a child of `<casedef>`): `bound_mks` are the groups of
+/// `<setmkbound>` in the geometry, `fluid_mks` those of `<setmkfluid>`.
+pub(super) fn parse_motion(cx: &Ctx, m: &Element, bound_mks: &[u32], fluid_mks: &[u32]) -> R<Vec<MotionObject>> {
+    cx.check(m, &[], &["objreal", "obj"])?;
+    let mut out: Vec<MotionObject> = Vec::new();
+    for o in &m.children {
+        if o.name == "obj" {
+            return Err(cx.err(
+                o,
+                "<obj> (a motion group without particles, whose movement its children inherit) is not offered here: give each moving group its own <objreal ref> with the whole movement".into(),
+            ));
+        }
+        const MOVES: [&str; 8] = [
+            "wait",
+            "mvrect",
+            "mvrectace",
+            "mvrot",
+            "mvrotace",
+            "mvrectsinu",
+            "mvrotsinu",
+            "mvnull",
+        ];
+        for c in &o.children {
+            if let Some(why) = match c.name.as_str() {
+                "obj" | "objreal" => Some("nested motion objects are not offered here: give each moving group its own <objreal> directly in <motion>"),
+                "mvcir" | "mvcirace" | "mvcirsinu" => Some("circular movements (a translation along a circle) are not offered here: use mvrot / mvrotsinu for a rotation"),
+                "mvpredef" | "mvfile" | "mvrectfile" | "mvrotfile" => Some("movements read from a file are not offered here: use the analytic movements (mvrect, mvrectace, mvrectsinu, mvrot, mvrotace, mvrotsinu)"),
+                _ => None,
+            } {
+                return Err(cx.err(c, why.into()));
+            }
+        }
+        let mut allowed: Vec<&str> = MOVES.to_vec();
+        allowed.push("begin");
+        cx.check(o, &["ref"], &allowed)?;
+        let mk = cx
+            .u32_attr(o, "ref")?
+            .ok_or_else(|| cx.err(o, "missing attribute 'ref' (the mk of the <setmkbound> group it moves)".into()))?;
+        if !bound_mks.contains(&mk) {
+            let what = if fluid_mks.contains(&mk) {
+                "is a fluid group: only boundary groups (<setmkbound>) move"
+            } else {
+                "is not a boundary group of the geometry (<setmkbound mk>)"
+            };
+            return Err(cx.err(o, format!("ref = {mk} {what}")));
+        }
+        if out.iter().any(|x| x.mk == mk) {
+            return Err(cx.err(
+                o,
+                format!("ref = {mk} is moved by an earlier <objreal>: give one <objreal> per group"),
+            ));
+        }
+        let mut moves = Vec::new();
+        let mut nexts = Vec::new();
+        for c in o.children.iter().filter(|c| c.name != "begin") {
+            let (m, next) = parse_movement(cx, c)?;
+            if moves.iter().any(|x: &Movement| x.id == m.id) {
+                return Err(cx.err(c, format!("id = {}: a movement of this object already has it", m.id)));
+            }
+            moves.push(m);
+            nexts.push((c, next));
+        }
+        for (i, (c, next)) in nexts.iter().enumerate() {
+            if let Some(n) = next {
+                let j = moves
+                    .iter()
+                    .position(|x| x.id == *n)
+                    .ok_or_else(|| cx.err(c, format!("next = {n}: no movement of this object has that id")))?;
+                moves[i].next = Some(j);
+            }
+        }
+        let begins: Vec<&Element> = o.children.iter().filter(|c| c.name == "begin").collect();
+        let b = match begins.as_slice() {
+            [] => return Err(cx.err(o, "missing <begin mov start>: which movement starts, and when".into())),
+            [b] => *b,
+            [_, b2, ..] => return Err(cx.err(b2, "a second <begin>: this version runs one chain of movements per object".into())),
+        };
+        cx.check(b, &["mov", "start", "finish"], &[])?;
+        let mov = cx.u32_attr(b, "mov")?.ok_or_else(|| cx.err(b, "missing attribute 'mov'".into()))?;
+        let first = moves
+            .iter()
+            .position(|x| x.id == mov)
+            .ok_or_else(|| cx.err(b, format!("mov = {mov}: no movement of this object has that id")))?;
+        let start = cx.req_f64(b, "start")?;
+        if start < 0.0 {
+            return Err(cx.err(b, format!("start = {start} must not be negative")));
+        }
+        let finish = match cx.opt_f64(b, "finish")? {
+            // DualSPHysics: a negative finish is none.
+            Some(f) if f >= 0.0 => {
+                if f <= start {
+                    return Err(cx.err(b, format!("finish = {f} must be after start = {start}")));
+                }
+                Some(f)
+            }
+            _ => None,
+        };
+        out.push(MotionObject {
+            mk,
+            line: o.line,
+            start,
+            finish,
+            first,
+            moves,
+        });
+    }
+    Ok(out)
+}
+
+/// One movement element, with its `next` id.
+fn parse_movement(cx: &Ctx, c: &Element) -> R<(Movement, Option<u32>)> {
+    let id = cx.u32_attr(c, "id")?.ok_or_else(|| cx.err(c, "missing attribute 'id'".into()))?;
+    if c.name == "mvnull" {
+        cx.check(c, &["id"], &[])?;
+        return Ok((
+            Movement {
+                id,
+                duration: f64::INFINITY,
+                next: None,
+                kind: MoveKind::Null,
+            },
+            None,
+        ));
+    }
+    let children: &[&str] = match c.name.as_str() {
+        "wait" => &[],
+        "mvrect" => &["vel"],
+        "mvrectace" => &["ace", "velini"],
+        "mvrot" => &["vel", "axisp1", "axisp2"],
+        "mvrotace" => &["ace", "velini", "axisp1", "axisp2"],
+        "mvrectsinu" => &["freq", "ampl", "phase"],
+        _ => &["freq", "ampl", "phase", "axisp1", "axisp2"],
+    };
+    cx.check(c, &["id", "duration", "next", "anglesunits"], children)?;
+    let duration = cx.req_f64(c, "duration")?;
+    if duration <= 0.0 {
+        return Err(cx.err(
+            c,
+            format!("duration = {duration}: a movement lasts a positive time (DualSPHysics' instantaneous movements, duration < 0, are not offered)"),
+        ));
+    }
+    let next = cx.u32_attr(c, "next")?.filter(|&n| n != 0);
+    let to_rad = match cx.attr(c, "anglesunits").map(str::trim) {
+        None | Some("degrees") => std::f64::consts::PI / 180.0,
+        Some("radians") => 1.0,
+        Some(u) => return Err(cx.err(c, format!("anglesunits = '{u}': expected degrees or radians"))),
+    };
+    let vec = |name: &str| -> R<[f64; 2]> { cx.point(cx.req_child(c, name)?, &[]) };
+    let opt_vec = |name: &str| -> R<Option<[f64; 2]>> { cx.one_child(c, name)?.map(|e| cx.point(e, &[])).transpose() };
+    // A scalar <name ATTR=".."/>.
+    let scalar = |name: &str, attr: &str| -> R<Option<f64>> {
+        match cx.one_child(c, name)? {
+            None => Ok(None),
+            Some(e) => {
+                cx.check(e, &[attr], &[])?;
+                Ok(Some(cx.req_f64(e, attr)?))
+            }
+        }
+    };
+    let req_scalar = |name: &str, attr: &str| -> R<f64> {
+        scalar(name, attr)?.ok_or_else(|| cx.err(c, format!("missing child element <{name} {attr}=\"...\">")))
+    };
+    // The axis: through axisp1 and axisp2, along y; the sign of the turn
+    // follows its direction, as <rotateline>.
+    let axis = || -> R<(f64, [f64; 2])> {
+        let (e1, e2) = (cx.req_child(c, "axisp1")?, cx.req_child(c, "axisp2")?);
+        let y = |e: &Element| -> R<f64> { Ok(cx.opt_f64(e, "y")?.unwrap_or(0.0)) };
+        let (p1, p2) = (cx.point(e1, &[])?, cx.point(e2, &[])?);
+        let dy = y(e2)? - y(e1)?;
+        if p1 != p2 || dy == 0.0 {
+            return Err(cx.err(
+                e2,
+                format!(
+                    "the axis from ({}, {}) to ({}, {}) (x, z) is not along y: a 2D (x-z) case can only rotate about an axis along y",
+                    p1[0], p1[1], p2[0], p2[1]
+                ),
+            ));
+        }
+        Ok((dy.signum(), p1))
+    };
+    let kind = match c.name.as_str() {
+        "wait" => MoveKind::Wait,
+        "mvrect" => MoveKind::Rect { vel: vec("vel")? },
+        "mvrectace" => MoveKind::RectAce {
+            ace: vec("ace")?,
+            vel_ini: opt_vec("velini")?,
+        },
+        "mvrot" => {
+            let (s, centre) = axis()?;
+            MoveKind::Rot {
+                omega: s * req_scalar("vel", "ang")? * to_rad,
+                centre,
+            }
+        }
+        "mvrotace" => {
+            let (s, centre) = axis()?;
+            MoveKind::RotAce {
+                alpha: s * req_scalar("ace", "ang")? * to_rad,
+                omega_ini: scalar("velini", "ang")?.map(|w| s * w * to_rad),
+                centre,
+            }
+        }
+        "mvrectsinu" => {
+            let freq = vec("freq")?;
+            if freq.iter().any(|&f| f < 0.0) {
+                return Err(cx.err(c, format!("freq ({}, {}) must not be negative", freq[0], freq[1])));
+            }
+            MoveKind::RectSinu {
+                freq,
+                ampl: vec("ampl")?,
+                phase: opt_vec("phase")?.map(|p| [p[0] * to_rad, p[1] * to_rad]),
+            }
+        }
+        _ => {
+            let (s, centre) = axis()?;
+            let freq = req_scalar("freq", "v")?;
+            if freq < 0.0 {
+                return Err(cx.err(c, format!("freq = {freq} must not be negative")));
+            }
+            MoveKind::RotSinu {
+                freq,
+                ampl: s * req_scalar("ampl", "v")? * to_rad,
+                phase: scalar("phase", "v")?.map(|p| p * to_rad),
+                centre,
+            }
+        }
+    };
+    Ok((
+        Movement {
+            id,
+            duration,
+            next: None,
+            kind,
+        },
+        next,
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn obj(moves: Vec<(f64, Option<usize>, MoveKind)>, start: f64) -> MotionObject {
+        MotionObject {
+            mk: 1,
+            line: 1,
+            start,
+            finish: None,
+            first: 0,
+            moves: moves
+                .into_iter()
+                .enumerate()
+                .map(|(i, (duration, next, kind))| Movement {
+                    id: i as u32 + 1,
+                    duration,
+                    next,
+                    kind,
+                })
+                .collect(),
+        }
+    }
+
+    fn close(a: [f64; 2], b: [f64; 2], what: &str) {
+        assert!((a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12, "{what}: {a:?} vs {b:?}");
+    }
+
+    /// A chain by hand: wait 0.5 s, 1 m/s in x for 1 s, then accelerate
+    /// at 2 m/s^2 in z from the velocity before (1, 0) for 1 s, then stop.
+    #[test]
+    fn a_chain_of_translations_hands_its_velocity_on() {
+        let o = obj(
+            vec![
+                (0.5, Some(1), MoveKind::Wait),
+                (1.0, Some(2), MoveKind::Rect { vel: [1.0, 0.0] }),
+                (
+                    1.0,
+                    None,
+                    MoveKind::RectAce {
+                        ace: [0.0, 2.0],
+                        vel_ini: None,
+                    },
+                ),
+            ],
+            0.25,
+        );
+        let x0 = [0.1, 0.2];
+        for (t, x, v) in [
+            (0.0, [0.1, 0.2], [0.0, 0.0]),
+            (0.5, [0.1, 0.2], [0.0, 0.0]),
+            (1.25, [0.6, 0.2], [1.0, 0.0]),
+            (2.25, [1.6, 0.45], [1.0, 1.0]),
+            (2.5, [1.85, 0.7625], [1.0, 1.5]),
+            (9.0, [2.1, 1.2], [0.0, 0.0]),
+        ] {
+            let (p, w) = o.pose_at(t).point(x0);
+            close(p, x, &format!("position at {t}"));
+            close(w, v, &format!("velocity at {t}"));
+        }
+    }
+
+    /// A sinusoid starts at its phase, and one without <phase> goes on from
+    /// the phase the one before reached; a rotation turns about its axis
+    /// point with the velocity omega x r.
+    #[test]
+    fn sinusoids_and_rotations() {
+        use std::f64::consts::PI;
+        let o = obj(
+            vec![
+                (
+                    0.25,
+                    Some(1),
+                    MoveKind::RectSinu {
+                        freq: [1.0, 0.0],
+                        ampl: [0.1, 0.0],
+                        phase: Some([0.0, 0.0]),
+                    },
+                ),
+                (
+                    0.25,
+                    None,
+                    MoveKind::RectSinu {
+                        freq: [1.0, 0.0],
+                        ampl: [0.1, 0.0],
+                        phase: None,
+                    },
+                ),
+            ],
+            0.0,
+        );
+        // A quarter period: +0.1 m at rest; half: back at 0 moving at -0.1 * 2 pi.
+        close(o.pose_at(0.25).point([0.0; 2]).0, [0.1, 0.0], "quarter");
+        let (x, v) = o.pose_at(0.5 - 1e-12).point([0.0; 2]);
+        assert!(x[0].abs() < 1e-9 && (v[0] + 0.2 * PI).abs() < 1e-9, "{x:?} {v:?}");
+        let r = obj(
+            vec![(
+                1.0,
+                None,
+                MoveKind::Rot {
+                    omega: PI / 2.0,
+                    centre: [1.0, 0.0],
+                },
+            )],
+            0.0,
+        );
+        // Half a second at 90 degrees/s: (2, 0) goes to 1 + (cos 45, sin 45).
+        let (x, v) = r.pose_at(0.5).point([2.0, 0.0]);
+        let s = 0.5f64.sqrt();
+        close(x, [1.0 + s, s], "rotated point");
+        close(v, [-PI / 2.0 * s, PI / 2.0 * s], "omega x r");
+        close(r.pose_at(5.0).point([2.0, 0.0]).0, [1.0, 1.0], "a quarter turn, then rest");
+    }
+}
