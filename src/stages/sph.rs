@@ -182,16 +182,30 @@ impl Tait {
     }
 }
 
-/// (1 + x)^a - 1: for |x| < 1e-3 (a pair's hydrostatic density ratio
-/// rho0 g dz / B is about 1e-4 or less) by four terms of its binomial
-/// series, whose truncation error is below 1e-13 of the value; else by powf
-/// (which would lose up to 8 digits to the cancellation at x = 1e-8).
+/// (1 + x)^a - 1: by its binomial series, four terms for |x| < 1e-3 (a
+/// pair's hydrostatic density ratio rho0 g dz / B is about 1e-4 or less at
+/// fine resolutions) and eight for |x| < 0.02 (up to 1e-2 at c0 = 20
+/// sqrt(g h) and dz <= 2h on coarse ones), whose truncation error is below
+/// 2e-13 and 1e-14 of the value; else as expm1(a ln(1 + x)), which keeps the
+/// digits that (1 + x)^a - 1 would cancel. (The series are far cheaper than
+/// powf, which took a third of a coarse low-c0 case's run.)
 #[inline]
 pub fn hydrostatic_ratio_minus_one(x: f64, a: f64) -> f64 {
-    if x.abs() < 1e-3 {
+    let ax = x.abs();
+    if ax < 1e-3 {
         a * x * (1.0 + (a - 1.0) * x * 0.5 * (1.0 + (a - 2.0) * x * (1.0 / 3.0) * (1.0 + (a - 3.0) * x * 0.25)))
+    } else if ax < 0.02 {
+        let t = |k: f64, inv: f64| (a - k) * x * inv;
+        a * x
+            * (1.0
+                + t(1.0, 0.5)
+                    * (1.0
+                        + t(2.0, 1.0 / 3.0)
+                            * (1.0
+                                + t(3.0, 0.25)
+                                    * (1.0 + t(4.0, 0.2) * (1.0 + t(5.0, 1.0 / 6.0) * (1.0 + t(6.0, 1.0 / 7.0) * (1.0 + t(7.0, 0.125))))))))
     } else {
-        (1.0 + x).powf(a) - 1.0
+        (a * x.ln_1p()).exp_m1()
     }
 }
 
@@ -424,11 +438,15 @@ mod tests {
 
     #[test]
     fn hydrostatic_ratio_series_is_accurate() {
-        for x in [1e-8, -3e-5, 2e-4, -9.9e-4, 5e-3] {
+        for x in [1e-8, -3e-5, 2e-4, -9.9e-4, 5e-3, -1.2e-2, 0.0199, -0.0199, 0.03] {
             // expm1(a ln(1 + x)) keeps the digits that (1 + x)^a - 1 cancels.
-            let exact = ((1.0 / 7.0) * f64::ln_1p(x)).exp_m1();
-            let got = hydrostatic_ratio_minus_one(x, 1.0 / 7.0);
-            assert!((got - exact).abs() <= 1e-12 * exact.abs(), "x = {x}: {got} vs {exact}");
+            for a in [1.0 / 7.0, 1.0 / 1.4] {
+                let exact = (a * f64::ln_1p(x)).exp_m1();
+                let got = hydrostatic_ratio_minus_one(x, a);
+                // Four terms below 1e-3 (2e-13 at most), eight up to 0.02.
+                let tol = if x.abs() < 1e-3 { 2e-13 } else { 1e-14 };
+                assert!((got - exact).abs() <= tol * exact.abs(), "x = {x}, a = {a}: {got} vs {exact}");
+            }
         }
     }
 
