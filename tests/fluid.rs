@@ -210,10 +210,12 @@ fn waves(g: &[Vec<f64>], col: usize, t0: f64, t1: f64, period: f64) -> (f64, f64
 /// `xml_cases/wavemaker`) at its CI size dp = 0.02 m, to 5 s: the waves at
 /// x = 0.8 and 1.2 m over t = 2-5 s (the developed train, before the
 /// reflection from the end wall) have the piston's period within 3 %, a
-/// mean level within dp/2 of the still water (mass kept) and a height
-/// within 20 % of linear wavemaker theory's H = 0.0520 m (measured -11 % to
-/// -14 % at this dp, closer at dp = 0.01 m: docs/VALIDATION.md). A piston
-/// that did not move, or moved at another amplitude or frequency, fails.
+/// mean level within dp/2 of the still water (mass kept), a height
+/// within 20 % of linear wavemaker theory's H = 0.0520 m (measured -13 % and
+/// -15 % at this dp, the same at dp = 0.01 m: docs/VALIDATION.md), and the
+/// `<force>` gauge on the piston gives its hydrostatic thrust at rest. A
+/// piston that did not move, or moved at another amplitude or frequency,
+/// fails.
 #[test]
 fn piston_wavemaker_makes_the_waves_of_linear_theory() {
     let d = pipeline(
@@ -228,7 +230,8 @@ fn piston_wavemaker_makes_the_waves_of_linear_theory() {
     let h_theory = reference[0][1];
     assert!((h_theory - 0.05196).abs() < 1e-4, "reference.csv: H = {h_theory}");
     let g = csv(&d.join("Gauges.csv"));
-    for (col, x) in [(2, 0.8), (4, 1.2)] {
+    // Columns: time, piston fx, fz, then x and z of each <swl>.
+    for (col, x) in [(4, 0.8), (6, 1.2)] {
         let (h, level, t) = waves(&g, col, 2.0, 5.0, 1.0);
         println!(
             "wavemaker dp = 0.02 m, x = {x} m, t = 2-5 s: H = {h:.4} m ({:+.1} % of linear theory's {h_theory:.4} m), mean level {level:.4} m, period {t:.4} s; {}",
@@ -239,6 +242,12 @@ fn piston_wavemaker_makes_the_waves_of_linear_theory() {
         assert!((level - 0.3).abs() < 0.01, "x = {x}: mean level {level} m");
         assert!((h / h_theory - 1.0).abs() < 0.2, "x = {x}: H = {h} m against {h_theory} m");
     }
+    // The water's force on the piston at rest: its hydrostatic thrust
+    // rho g h^2 / 2 = 441.5 N/m, towards -x (within 5 %: the DBC wall's
+    // pressures); then it swings with the waves.
+    let f0 = g[0][1];
+    println!("piston force at t = 0: {f0:.1} N/m");
+    assert!((f0 / -441.45 - 1.0).abs() < 0.05, "piston force {f0} N/m at t = 0");
 }
 
 /// The DualSPHysics way of drawing the tank (`<boxfill>` faces for the three

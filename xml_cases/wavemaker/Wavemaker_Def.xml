@@ -6,7 +6,8 @@
      Dean & Dalrymple, Water Wave Mechanics, sec. 6.2) gives waves of height
      H = S 2 (cosh 2kh - 1) / (sinh 2kh + 2kh) = 0.0520 m, with
      omega^2 = g k tanh(kh): k = 4.576 1/m (L = 1.373 m, kh = 1.373), group
-     velocity 0.929 m/s (reference.csv). The <swl> gauges at x = 0.8 and
+     velocity 0.929 m/s (reference.csv). A <force> gauge gives the water's
+     force on the piston; the <swl> gauges at x = 0.8 and
      1.2 m see the wave train from about 1 s and the reflection from the end
      wall after about 7 s (x = 1.2 m: 6.8 m of travel). dp = 0.02 m by
      default (gencase -dp: 0.01 m for the finer run of docs/VALIDATION.md). -->
@@ -77,6 +78,7 @@
                 <default>
                     <computedt value="0.01" units_comment="s" />
                 </default>
+                <force name="Piston" mkbound="10" comment="the water's pressure force on the piston (per metre of width)" />
                 <swl name="Swl_x080">
                     <point0 x="0.8" y="0" z="0.1" />
                     <point2 x="0.8" y="0" z="0.5" />
