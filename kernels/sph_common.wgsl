@@ -176,3 +176,19 @@ fn stencil(c: u32) -> Stencil {
     let cz = c / fp.nx;
     return Stencil(max(cx, 1u) - 1u, min(cx + 1u, fp.nx - 1u), max(cz, 1u) - 1u, min(cz + 1u, fp.nz - 1u));
 }
+
+// Why a fluid particle at position p with velocity v and density offset r
+// leaves the run: 0 it stays, 1 outside the domain, 2 outside the density
+// limits, 3 a non-finite value (CPU twin: CpuFluid::exclude).
+fn exclusion_reason(p: vec2<f32>, v: vec2<f32>, r: f32) -> u32 {
+    if (non_finite(p.x) || non_finite(p.y) || non_finite(v.x) || non_finite(v.y) || non_finite(r)) {
+        return 3u;
+    }
+    if (p.x < 0.0 || p.y < 0.0 || p.x > fp.domain.x || p.y > fp.domain.y) {
+        return 1u;
+    }
+    if (r < fp.rho_min || r > fp.rho_max) {
+        return 2u;
+    }
+    return 0u;
+}

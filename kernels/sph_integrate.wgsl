@@ -83,14 +83,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     pos[i] = p;
     vel[i] = v;
     rho[i] = r;
-    var why = 0u;
-    if (non_finite(p.x) || non_finite(p.y) || non_finite(v.x) || non_finite(v.y) || non_finite(r)) {
-        why = 3u;
-    } else if (p.x < 0.0 || p.y < 0.0 || p.x > fp.domain.x || p.y > fp.domain.y) {
-        why = 1u;
-    } else if (r < fp.rho_min || r > fp.rho_max) {
-        why = 2u;
-    }
+    let why = exclusion_reason(p, v, r);
     if (why != 0u) {
         info[i] = (inf & 1u) | (why << 1u) | (atomicLoad(&fs[FS_STEPS]) << 3u);
         vel[i] = vec2<f32>(0.0);

@@ -5,15 +5,15 @@
 mod common;
 use common::*;
 
-#[test]
-fn hydrostatic_tank_settles_to_rho_g_h() {
-    let d = pipeline("xml_cases/hydrostatic_tank/Tank_Def.xml", "tank", &[], &["--threads", "2"]);
+/// The tank of `Tank_Def.xml` run with `vars` (`step`: the integrator),
+/// asserted and printed as `label`: the bottom pressure within 1 % of
+/// rho g (h - z) once settled (0.5-1 s), the initial free surface within
+/// dp/2 of the water's depth, its drift below 1 dp over 1 s, no particle
+/// excluded. Returns the run directory.
+fn tank_settles(label: &str, vars: &[(&str, &str)]) -> std::path::PathBuf {
+    let d = pipeline("xml_cases/hydrostatic_tank/Tank_Def.xml", label, vars, &["--threads", "2"]);
     let summary = std::fs::read_to_string(d.join("Run.summary")).unwrap();
-    assert!(summary.contains("excluded 0 "), "no particle leaves the tank: {summary}");
-    assert!(
-        d.join("PartFluid.pvd").exists() && d.join("vtk/PartFluid_0010.vtu").exists(),
-        "11 VTK outputs"
-    );
+    assert!(summary.contains("excluded 0 "), "{label}: no particle leaves the tank: {summary}");
     let g = csv(&d.join("Gauges.csv"));
     let (dp, depth, z) = (0.01, 0.3, 0.03);
     let expected = 1000.0 * 9.81 * (depth - z);
@@ -23,15 +23,25 @@ fn hydrostatic_tank_settles_to_rho_g_h() {
     let s0 = g[0][2];
     let drift = g.iter().map(|r| (r[2] - s0).abs()).fold(0.0, f64::max);
     println!(
-        "tank: pressure at z = {z} m over 0.5-1 s: mean {p:.1} Pa ({:+.2} % of rho g (h - z) = {expected:.1} Pa), range {pmin:.1}..{pmax:.1}; free surface {s0:.4} m at t = 0, largest drift {:.3} dp over 1 s; {}",
+        "{label}: pressure at z = {z} m over 0.5-1 s: mean {p:.1} Pa ({:+.2} % of rho g (h - z) = {expected:.1} Pa), range {pmin:.1}..{pmax:.1}; free surface {s0:.4} m at t = 0, largest drift {:.3} dp over 1 s; {}",
         100.0 * (p / expected - 1.0),
         drift / dp,
         summary.lines().filter(|l| l.starts_with("steps") || l.starts_with("wall_s") || l.starts_with("particles")).collect::<Vec<_>>().join(", ")
     );
-    assert!(settled.len() >= 50, "{} gauge samples after 0.5 s", settled.len());
-    assert!((p / expected - 1.0).abs() < 0.01, "bottom pressure {p} vs {expected}");
-    assert!((s0 - depth).abs() < 0.5 * dp, "initial free surface {s0}");
-    assert!(drift < dp, "the free surface moved {drift} m");
+    assert!(settled.len() >= 50, "{label}: {} gauge samples after 0.5 s", settled.len());
+    assert!((p / expected - 1.0).abs() < 0.01, "{label}: bottom pressure {p} vs {expected}");
+    assert!((s0 - depth).abs() < 0.5 * dp, "{label}: initial free surface {s0}");
+    assert!(drift < dp, "{label}: the free surface moved {drift} m");
+    d
+}
+
+#[test]
+fn hydrostatic_tank_settles_to_rho_g_h() {
+    let d = tank_settles("tank", &[]);
+    assert!(
+        d.join("PartFluid.pvd").exists() && d.join("vtk/PartFluid_0010.vtu").exists(),
+        "11 VTK outputs"
+    );
 }
 
 /// The dam break of Martin & Moyce (1952) at the CI size Dp = a/20: the surge
@@ -124,32 +134,9 @@ fn gauge_at(g: &[Vec<f64>], col: usize, t: f64) -> f64 {
 ///   within 2 % (so the Verlet run does half the interactions).
 #[test]
 fn verlet_step_settles_the_tank_and_gives_the_symplectic_dam_break_front() {
-    let d = pipeline(
-        "xml_cases/hydrostatic_tank/Tank_Def.xml",
-        "tank_verlet",
-        &[("step", "1")],
-        &["--threads", "2"],
-    );
-    let summary = std::fs::read_to_string(d.join("Run.summary")).unwrap();
-    assert!(summary.contains("excluded 0 "), "no particle leaves the tank: {summary}");
+    let d = tank_settles("tank_verlet", &[("step", "1")]);
     let case = std::fs::read_to_string(d.join("case.xml")).unwrap();
     assert!(case.contains(r#"key="StepAlgorithm" value="1""#), "the Verlet case");
-    let g = csv(&d.join("Gauges.csv"));
-    let (dp, depth, z) = (0.01, 0.3, 0.03);
-    let expected = 1000.0 * 9.81 * (depth - z);
-    let settled: Vec<&Vec<f64>> = g.iter().filter(|r| r[0] >= 0.5).collect();
-    let p = settled.iter().map(|r| r[1]).sum::<f64>() / settled.len() as f64;
-    let s0 = g[0][2];
-    let drift = g.iter().map(|r| (r[2] - s0).abs()).fold(0.0, f64::max);
-    println!(
-        "tank, Verlet: pressure at z = {z} m over 0.5-1 s: mean {p:.1} Pa ({:+.2} % of {expected:.1} Pa); largest surface drift {:.3} dp over 1 s; {}",
-        100.0 * (p / expected - 1.0),
-        drift / dp,
-        summary_value(&d, "steps")
-    );
-    assert!(settled.len() >= 50, "{} gauge samples after 0.5 s", settled.len());
-    assert!((p / expected - 1.0).abs() < 0.01, "bottom pressure {p} vs {expected}");
-    assert!(drift < dp, "the free surface moved {drift} m");
 
     let run = |step: &str| {
         let d = pipeline(

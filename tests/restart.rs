@@ -96,6 +96,13 @@ fn straight_and_restarted(
     (a, b)
 }
 
+/// A CPU run on 1 thread straight to `t_end`, and stopped at `t_stop`,
+/// killed (leftovers) and continued: the same outputs bit for bit.
+fn cpu_continues_bit_for_bit(case: &str, name: &str, vars: &[(&str, &str)], t_stop: &str, t_end: &str) {
+    let (a, b) = straight_and_restarted(case, name, vars, &["--backend", "cpu", "--threads", "1"], t_stop, t_end, leftovers);
+    assert_same_outputs(&a, &b);
+}
+
 /// What a run killed after its checkpoint leaves: CSV rows and a snapshot
 /// written after it.
 fn leftovers(dir: &Path) {
@@ -159,16 +166,13 @@ fn restart_continues_a_coupled_fsi_run_bit_for_bit() {
 
 #[test]
 fn restart_continues_a_fluid_run_bit_for_bit() {
-    let (a, b) = straight_and_restarted(
+    cpu_continues_bit_for_bit(
         "xml_cases/dam_break/DamBreak_Def.xml",
         "restart_fluid",
         &[("dp", "0.005")],
-        &["--backend", "cpu", "--threads", "1"],
         "0.04",
         "0.08",
-        leftovers,
     );
-    assert_same_outputs(&a, &b);
 }
 
 /// A Verlet run (StepAlgorithm 1) continues bit for bit: the checkpoint
@@ -176,16 +180,13 @@ fn restart_continues_a_fluid_run_bit_for_bit() {
 /// places the Euler steps (every 40) where the straight run has them.
 #[test]
 fn restart_continues_a_verlet_fluid_run_bit_for_bit() {
-    let (a, b) = straight_and_restarted(
+    cpu_continues_bit_for_bit(
         "xml_cases/dam_break/DamBreak_Def.xml",
         "restart_verlet",
         &[("dp", "0.005"), ("step", "verlet")],
-        &["--backend", "cpu", "--threads", "1"],
         "0.04",
         "0.08",
-        leftovers,
     );
-    assert_same_outputs(&a, &b);
 }
 
 /// A run with a moving boundary (DualSPHysics <motion>: the piston of
@@ -193,16 +194,7 @@ fn restart_continues_a_verlet_fluid_run_bit_for_bit() {
 /// from its motion law at every step, the fluid from the checkpoint.
 #[test]
 fn restart_continues_a_moving_boundary_run_bit_for_bit() {
-    let (a, b) = straight_and_restarted(
-        "xml_cases/wavemaker/Wavemaker_Def.xml",
-        "restart_motion",
-        &[],
-        &["--backend", "cpu", "--threads", "1"],
-        "0.25",
-        "0.5",
-        leftovers,
-    );
-    assert_same_outputs(&a, &b);
+    cpu_continues_bit_for_bit("xml_cases/wavemaker/Wavemaker_Def.xml", "restart_motion", &[], "0.25", "0.5");
 }
 
 #[test]
