@@ -10,7 +10,7 @@
      force on the piston; the <swl> gauges at x = 0.8 and
      1.2 m see the wave train from about 1 s and the reflection from the end
      wall after about 7 s (x = 1.2 m: 6.8 m of travel). dp = 0.02 m by
-     default (gencase -dp: 0.01 m for the finer run of docs/VALIDATION.md). -->
+     default (gencase --dp 0.01 for the finer run of docs/VALIDATION.md). -->
 <case name="Wavemaker">
     <casedef>
         <constantsdef>
