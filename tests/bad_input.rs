@@ -1250,6 +1250,18 @@ fn bad_motion() {
         assert!(motion.contains(needle.trim_start_matches('<')), "{test}");
         assert_says(&line, &[&at(&input, line_of(&text, "<motion>")), says]);
     }
+    // A motion that takes the walls out of the domain: the solver says so
+    // before the first step.
+    let wave = include_str!("../xml_cases/wavemaker/Wavemaker_Def.xml").replacen(r#"<ampl x="0.02""#, r#"<ampl x="1""#, 1);
+    let d = scratch("bad_input/motion_out");
+    std::fs::write(d.join("w.xml"), &wave).unwrap();
+    assert!(gencase(d.join("w.xml").to_str().unwrap(), &d.join("out"), &[]).status.success());
+    let line = solver_fails_with(&d.join("out"), &["--backend", "cpu"], &[]);
+    assert_says(
+        &line,
+        &["the moving walls of mk 10 leave the domain", "at t = ", "enlarge pointmin/pointmax"],
+    );
+    assert!(!d.join("out/Run.summary").exists(), "no Run.summary for a run that did not start");
     // A fluid-less case, and a coupled one, refuse <motion>.
     let solid = edit("</casedef>", &format!("<motion>{good}</motion>\n    </casedef>"));
     let (_, _, line) = gencase_fails("motion/no_fluid", "bad.xml", &solid, &[]);

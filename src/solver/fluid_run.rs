@@ -596,6 +596,12 @@ pub fn run_fluid(
     log_fluid(case, f, all, &r);
     let moving = MovingWalls::new(f, all);
     if let Some(m) = &moving {
+        // Before the run: the motion sampled over the run keeps the walls
+        // in the domain (each step checks it again).
+        for k in 0..=2000 {
+            let t = case.exec.time_max * k as f64 / 2000.0;
+            m.check_inside(&m.at(t).0, r.domain, t)?;
+        }
         let (v, mk) = m.max_speed(case.exec.time_max);
         log::info!(
             "moving walls: {} particles of {} group(s), fastest {v:.4} m/s (mk {mk})",
@@ -670,7 +676,10 @@ pub fn run_fluid(
             Some(m) => {
                 let b = fl.coupled_mut();
                 let (p, v) = m.at(b.time());
-                b.set_solid_motion(&p, &v).and_then(|_| b.step_with(&mut |dt| dt)).map(|_| ())
+                m.check_inside(&p, r.domain, b.time())
+                    .and_then(|_| b.set_solid_motion(&p, &v))
+                    .and_then(|_| b.step_with(&mut |dt| dt))
+                    .map(|_| ())
             }
             None => fl.dyn_mut().advance(target, if gpu { u64::MAX } else { 1 }).map(|_| ()),
         };
@@ -767,6 +776,27 @@ impl MovingWalls {
     pub fn at(&self, t: f64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
         let poses: Vec<_> = self.objects.iter().map(|o| o.pose_at(t)).collect();
         self.parts.iter().map(|&(k, x0)| poses[k].point(x0)).unzip()
+    }
+
+    /// `Err` naming the group, the time and the place when a moving
+    /// particle at `pos` (as [`Self::at`] gives them at `t`) is outside
+    /// `domain`, where the fluid's cell list does not see it (DualSPHysics
+    /// stops a run whose moving boundaries leave the domain, too).
+    pub fn check_inside(&self, pos: &[[f64; 2]], domain: ([f64; 2], [f64; 2]), t: f64) -> Result<(), String> {
+        let (lo, hi) = domain;
+        match pos.iter().position(|p| !(p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1])) {
+            None => Ok(()),
+            Some(k) => Err(format!(
+                "the moving walls of mk {} leave the domain ({}, {}) .. ({}, {}) at t = {t:.6e} s (a particle at ({:e}, {:e})): enlarge pointmin/pointmax or the <simulationdomain>, or check the <motion>",
+                self.objects[self.parts[k].0].mk,
+                lo[0],
+                lo[1],
+                hi[0],
+                hi[1],
+                pos[k][0],
+                pos[k][1]
+            )),
+        }
     }
 
     /// The largest speed of a moving particle up to `t_max` (sampled 2000
