@@ -145,24 +145,59 @@ fn rotation(angle: f64, c: [f64; 2]) -> Transform2 {
     Transform2::rotation_about(angle.to_degrees(), c)
 }
 
+/// Where the walk along an object's chain of movements stands: the
+/// movements before `next` are done, `start` is when `next` begins, `map`
+/// the pose they left and `carry` what they hand on. A run's times only
+/// grow, so [`MotionObject::pose_from`] resumes from here instead of
+/// walking the chain from its beginning at every step.
+#[derive(Clone, Copy, Debug)]
+pub struct Cursor {
+    start: f64,
+    next: Option<usize>,
+    map: Transform2,
+    carry: Carry,
+    /// The chain ended (mvnull, finish or no next movement): at rest.
+    done: bool,
+}
+
 impl MotionObject {
+    /// A cursor at the start of the chain.
+    pub fn cursor(&self) -> Cursor {
+        Cursor {
+            start: self.start,
+            next: Some(self.first),
+            map: Transform2::IDENTITY,
+            carry: Carry::default(),
+            done: false,
+        }
+    }
+
     /// The pose at time `t` \[s\]: at rest (identity) before `start`, then
     /// the chain of movements, each for its duration, to `finish` or the
     /// end of the chain, where the object stays.
     pub fn pose_at(&self, t: f64) -> Pose {
+        self.pose_from(&mut self.cursor(), t)
+    }
+
+    /// [`Self::pose_at`] from `cursor`, which moves on over the movements
+    /// that end at or before `t` (a `t` before the cursor starts it again
+    /// from the beginning). The same arithmetic as from the start: the same
+    /// pose to the bit.
+    pub fn pose_from(&self, cursor: &mut Cursor, t: f64) -> Pose {
+        if t < cursor.start && cursor.start > self.start {
+            *cursor = self.cursor();
+        }
         let mut pose = Pose {
-            map: Transform2::IDENTITY,
+            map: cursor.map,
             vel: [0.0; 2],
             omega: 0.0,
             centre: [0.0; 2],
         };
-        if t <= self.start {
+        if t <= self.start || cursor.done {
             return pose;
         }
         let finish = self.finish.unwrap_or(f64::INFINITY);
-        let mut carry = Carry::default();
-        let mut s = self.start;
-        let mut k = Some(self.first);
+        let (mut s, mut k, mut carry) = (cursor.start, cursor.next, cursor.carry);
         while let Some(i) = k {
             let m = &self.moves[i];
             let end = (s + m.duration).min(finish);
@@ -170,7 +205,7 @@ impl MotionObject {
             let now = t < end;
             let mut c = Carry::default();
             let step = match m.kind {
-                MoveKind::Null => return pose_at_rest(pose),
+                MoveKind::Null => break,
                 MoveKind::Wait => Transform2::IDENTITY,
                 MoveKind::Rect { vel } => {
                     c.vel = vel;
@@ -228,9 +263,6 @@ impl MotionObject {
                 pose.omega = c.omega;
                 return pose;
             }
-            if end >= finish {
-                break;
-            }
             // The sinusoids hand on their phase, not a velocity (DualSPHysics
             // resets Vel and VelAng for them).
             if matches!(m.kind, MoveKind::RectSinu { .. }) {
@@ -239,9 +271,23 @@ impl MotionObject {
             if matches!(m.kind, MoveKind::RotSinu { .. }) {
                 c.omega = 0.0;
             }
-            carry = c;
-            s = end;
-            k = m.next;
+            // This movement is done by t: the cursor moves past it.
+            (carry, s, k) = (c, end, m.next);
+            *cursor = Cursor {
+                start: s,
+                next: k,
+                map: pose.map,
+                carry,
+                done: end >= finish || k.is_none(),
+            };
+            if cursor.done {
+                break;
+            }
+        }
+        if k.is_some() && !cursor.done {
+            // An mvnull: the chain ends here.
+            cursor.done = true;
+            cursor.map = pose.map;
         }
         pose_at_rest(pose)
     }
@@ -620,5 +666,50 @@ mod tests {
         close(x, [1.0 + s, s], "rotated point");
         close(v, [-PI / 2.0 * s, PI / 2.0 * s], "omega x r");
         close(r.pose_at(5.0).point([2.0, 0.0]).0, [1.0, 1.0], "a quarter turn, then rest");
+    }
+
+    /// A looping chain walked by a cursor, as a run walks it, gives the
+    /// poses of the walk from the start bit for bit, and a time before the
+    /// cursor starts it again.
+    #[test]
+    fn a_cursor_resumes_the_walk_exactly() {
+        use std::f64::consts::PI;
+        let o = obj(
+            vec![
+                (
+                    0.013,
+                    Some(1),
+                    MoveKind::RectSinu {
+                        freq: [3.0, 1.0],
+                        ampl: [0.1, 0.05],
+                        phase: None,
+                    },
+                ),
+                (
+                    0.007,
+                    Some(2),
+                    MoveKind::Rot {
+                        omega: PI,
+                        centre: [0.2, 0.1],
+                    },
+                ),
+                (
+                    0.011,
+                    Some(0),
+                    MoveKind::RectAce {
+                        ace: [1.0, -2.0],
+                        vel_ini: None,
+                    },
+                ),
+            ],
+            0.004,
+        );
+        let mut c = o.cursor();
+        let x0 = [0.3, 0.05];
+        for k in 0..3000 {
+            let t = k as f64 * 1.7e-4;
+            assert_eq!(o.pose_from(&mut c, t).point(x0), o.pose_at(t).point(x0), "t = {t}");
+        }
+        assert_eq!(o.pose_from(&mut c, 0.1).point(x0), o.pose_at(0.1).point(x0), "back in time");
     }
 }

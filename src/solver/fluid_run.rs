@@ -594,13 +594,14 @@ pub fn run_fluid(
         fl.dyn_mut().restore(&r.state, r.counters)?;
     }
     log_fluid(case, f, all, &r);
-    let moving = MovingWalls::new(f, all);
-    if let Some(m) = &moving {
+    let mut moving = MovingWalls::new(f, all);
+    if let Some(m) = &mut moving {
         // Before the run: the motion sampled over the run keeps the walls
         // in the domain (each step checks it again).
         for k in 0..=2000 {
             let t = case.exec.time_max * k as f64 / 2000.0;
-            m.check_inside(&m.at(t).0, r.domain, t)?;
+            let p = m.at(t).0;
+            m.check_inside(&p, r.domain, t)?;
         }
         let (v, mk) = m.max_speed(case.exec.time_max);
         log::info!(
@@ -670,7 +671,7 @@ pub fn run_fluid(
         } else {
             f64::INFINITY
         };
-        let stepped = match &moving {
+        let stepped = match &mut moving {
             // Moving walls: one step at a time, each from the walls' place
             // and velocity at its start.
             Some(m) => {
@@ -739,6 +740,8 @@ pub fn run_fluid(
 /// positions, in the order of the backend's moving range (the last walls).
 pub struct MovingWalls {
     objects: Vec<crate::case::motion::MotionObject>,
+    /// Where each object's walk along its movements stands.
+    cursors: Vec<crate::case::motion::Cursor>,
     /// Object and initial position of each moving particle.
     parts: Vec<(usize, [f64; 2])>,
 }
@@ -758,6 +761,7 @@ impl MovingWalls {
             .collect();
         Some(Self {
             objects: f.motion.clone(),
+            cursors: f.motion.iter().map(|o| o.cursor()).collect(),
             parts,
         })
     }
@@ -772,9 +776,15 @@ impl MovingWalls {
         self.parts.is_empty()
     }
 
-    /// Positions and velocities of the moving particles at time `t`.
-    pub fn at(&self, t: f64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
-        let poses: Vec<_> = self.objects.iter().map(|o| o.pose_at(t)).collect();
+    /// Positions and velocities of the moving particles at time `t` (each
+    /// object's walk resumes where the last call left it).
+    pub fn at(&mut self, t: f64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+        let poses: Vec<_> = self
+            .objects
+            .iter()
+            .zip(self.cursors.iter_mut())
+            .map(|(o, c)| o.pose_from(c, t))
+            .collect();
         self.parts.iter().map(|&(k, x0)| poses[k].point(x0)).unzip()
     }
 
