@@ -237,6 +237,52 @@ fn piston_wavemaker_makes_the_waves_of_linear_theory() {
     assert!((f0 / -441.45 - 1.0).abs() < 0.05, "piston force {f0} N/m at t = 0");
 }
 
+/// The flap of `xml_cases/wavemaker/Flap_Def.xml` (DualSPHysics'
+/// `mvrotsinu` about the axis along y through the hinge (0, 0), from -y to
+/// +y): at the first output after a quarter period (t = 0.25 s) it is
+/// turned by its amplitude theta0 = 3.814 degrees in GenCase's sense, from
+/// +x towards +z (the flap's top leans back, away from the water), every
+/// particle where that rotation puts it (within 1e-6 m), and the water
+/// pushes it back at rest with its hydrostatic thrust (5 %).
+#[test]
+fn flap_turns_about_its_hinge_in_gencase_sense() {
+    let d = pipeline(
+        "xml_cases/wavemaker/Flap_Def.xml",
+        "flap_kinematics",
+        &[],
+        &["--threads", "2", "--time-max", "0.25"],
+    );
+    let r = lpmsph::io::restart::read(&d).unwrap();
+    let fl = r.fluid.unwrap();
+    let parts = lpmsph::io::particle_file::read(&d.join("particles.lpm")).unwrap();
+    let nf = parts.fluid.len();
+    let t = fl.counters.0;
+    let th = 3.8140748f64.to_radians() * (2.0 * std::f64::consts::PI * t).sin();
+    let mut top = (0.0f64, [0.0; 2]);
+    let mut n = 0;
+    for j in (0..parts.walls.len()).filter(|&j| parts.walls.mk[j] == 10) {
+        let [x, z] = parts.walls.pos[j];
+        let want = [x * th.cos() - z * th.sin(), x * th.sin() + z * th.cos()];
+        let got = fl.state.pos[nf + j];
+        assert!(
+            (got[0] - want[0]).abs() < 1e-6 && (got[1] - want[1]).abs() < 1e-6,
+            "flap particle ({x}, {z}) at {got:?}, the rotation puts it at {want:?}"
+        );
+        if z > top.0 {
+            top = (z, got);
+        }
+        n += 1;
+    }
+    println!(
+        "flap at t = {t} s: {n} particles turned by {:.4} degrees; top particle at {:?}",
+        th.to_degrees(),
+        top.1
+    );
+    assert!(n == 75 && top.1[0] < -0.03, "the top leans back (towards -x): {:?}", top.1);
+    let f0 = csv(&d.join("Gauges.csv"))[0][1];
+    assert!((f0 / -441.45 - 1.0).abs() < 0.05, "flap force {f0} N/m at t = 0");
+}
+
 /// The DualSPHysics way of drawing the tank (`<boxfill>` faces for the three
 /// wall layers, `<fillbox>` with `<modefill>void</modefill>` for the water)
 /// gives the same particles as solid boxes and carving, byte for byte.
