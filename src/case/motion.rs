@@ -291,23 +291,6 @@ impl MotionObject {
         }
         pose_at_rest(pose)
     }
-
-    /// The largest speed of the object's points at `pts` (their initial
-    /// positions), sampled over [0, `t_max`] at `samples` times (for the
-    /// set-up's check against the speed of sound).
-    pub fn max_speed(&self, pts: &[[f64; 2]], t_max: f64, samples: usize) -> f64 {
-        (0..=samples)
-            .map(|k| {
-                let p = self.pose_at(t_max * k as f64 / samples as f64);
-                pts.iter()
-                    .map(|&x| {
-                        let v = p.point(x).1;
-                        v[0].hypot(v[1])
-                    })
-                    .fold(0.0, f64::max)
-            })
-            .fold(0.0, f64::max)
-    }
 }
 
 fn pose_at_rest(mut p: Pose) -> Pose {

@@ -600,6 +600,22 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         ));
     }
 
+    // The boundary and fluid groups of the geometry (gauges, initial
+    // velocities and motion name them).
+    let (bound_mks, fluid_mks): (Vec<u32>, Vec<u32>) = {
+        let of = |bound: bool| -> Vec<u32> {
+            commands
+                .iter()
+                .filter_map(|c| match c {
+                    Command::SetMkBound { mk } if bound => Some(*mk),
+                    Command::SetMkFluid { mk } if !bound => Some(*mk),
+                    _ => None,
+                })
+                .collect()
+        };
+        (of(true), of(false))
+    };
+
     // Materials and solids.
     // A fluid-only case needs no materials and no solids.
     let no_solid = !commands.iter().any(|c| matches!(c, Command::SetMkSolid { .. }));
@@ -841,13 +857,6 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                     "<gauges> measure the fluid, but the geometry draws no fluid (<setmkfluid>)".into(),
                 ));
             }
-            let bound_mks: Vec<u32> = commands
-                .iter()
-                .filter_map(|c| match c {
-                    Command::SetMkBound { mk } => Some(*mk),
-                    _ => None,
-                })
-                .collect();
             gauges = Some(super::fluid::parse_gauges(&cx, g, dp, fluid_constants.h(dp), &bound_mks)?);
         }
         if let Some(r) = cx.one_child(sp, "relaxation")? {
@@ -1006,23 +1015,13 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         let motion = match cx.one_child(casedef, "motion")? {
             None => Vec::new(),
             Some(m) => {
-                let mks = |bound: bool| -> Vec<u32> {
-                    commands
-                        .iter()
-                        .filter_map(|c| match c {
-                            Command::SetMkBound { mk } if bound => Some(*mk),
-                            Command::SetMkFluid { mk } if !bound => Some(*mk),
-                            _ => None,
-                        })
-                        .collect()
-                };
                 if !no_solid {
                     return Err(cx.err(
                         m,
                         "<motion> with an LPM solid: moving boundaries are offered in fluid-only cases (the solid's particles are the fluid's moving boundary in a coupled case)".into(),
                     ));
                 }
-                super::motion::parse_motion(&cx, m, &mks(true), &mks(false))?
+                super::motion::parse_motion(&cx, m, &bound_mks, &fluid_mks)?
             }
         };
         Some(FluidSetup {
@@ -1089,24 +1088,15 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                     }
                     initial_velocities.push(InitialVelocity { mk, velocity });
                 }
-                (None, Some(mk)) => {
-                    let fluid_mks: Vec<u32> = commands
-                        .iter()
-                        .filter_map(|c| match c {
-                            Command::SetMkFluid { mk } => Some(*mk),
-                            _ => None,
-                        })
-                        .collect();
-                    match fluid.as_mut() {
-                        Some(f) if fluid_mks.contains(&mk) => f.initial_velocities.push(InitialVelocity { mk, velocity }),
-                        _ => {
-                            return Err(cx.err(
-                                v,
-                                format!("mkfluid {mk} is not a fluid group of the geometry (<setmkfluid mk=\"{mk}\">)"),
-                            ))
-                        }
+                (None, Some(mk)) => match fluid.as_mut() {
+                    Some(f) if fluid_mks.contains(&mk) => f.initial_velocities.push(InitialVelocity { mk, velocity }),
+                    _ => {
+                        return Err(cx.err(
+                            v,
+                            format!("mkfluid {mk} is not a fluid group of the geometry (<setmkfluid mk=\"{mk}\">)"),
+                        ))
                     }
-                }
+                },
                 _ => return Err(cx.err(v, "give either mk (a solid) or mkfluid (a fluid)".into())),
             }
         }

@@ -597,13 +597,8 @@ pub fn run_fluid(
     let mut moving = MovingWalls::new(f, all);
     if let Some(m) = &mut moving {
         // Before the run: the motion sampled over the run keeps the walls
-        // in the domain (each step checks it again).
-        for k in 0..=2000 {
-            let t = case.exec.time_max * k as f64 / 2000.0;
-            let p = m.at(t).0;
-            m.check_inside(&p, r.domain, t)?;
-        }
-        let (v, mk) = m.max_speed(case.exec.time_max);
+        // in the domain (each step checks it again), and its top speed.
+        let (v, mk) = m.survey(case.exec.time_max, r.domain)?;
         log::info!(
             "moving walls: {} particles of {} group(s), fastest {v:.4} m/s (mk {mk})",
             m.len(),
@@ -809,17 +804,23 @@ impl MovingWalls {
         }
     }
 
-    /// The largest speed of a moving particle up to `t_max` (sampled 2000
-    /// times), with its group.
-    pub fn max_speed(&self, t_max: f64) -> (f64, u32) {
-        self.objects
-            .iter()
-            .enumerate()
-            .map(|(k, o)| {
-                let pts: Vec<[f64; 2]> = self.parts.iter().filter(|p| p.0 == k).map(|p| p.1).collect();
-                (o.max_speed(&pts, t_max, 2000), o.mk)
-            })
-            .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a })
+    /// The motion sampled 2000 times over [0, `t_max`]: `Err` from
+    /// [`Self::check_inside`] when it takes a wall out of `domain`, else the
+    /// largest speed of a moving particle with its group.
+    pub fn survey(&mut self, t_max: f64, domain: ([f64; 2], [f64; 2])) -> Result<(f64, u32), String> {
+        let mut fastest = (0.0, 0);
+        for k in 0..=2000 {
+            let t = t_max * k as f64 / 2000.0;
+            let (p, v) = self.at(t);
+            self.check_inside(&p, domain, t)?;
+            for (w, &(o, _)) in v.iter().zip(&self.parts) {
+                let speed = w[0].hypot(w[1]);
+                if speed > fastest.0 {
+                    fastest = (speed, self.objects[o].mk);
+                }
+            }
+        }
+        Ok(fastest)
     }
 }
 

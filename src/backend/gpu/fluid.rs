@@ -853,17 +853,16 @@ impl GpuFluid {
         if self.queued > 0 {
             let _ = self.sync();
         }
-        let bufs: Vec<wgpu::Buffer> = [binding::POS, binding::VEL, binding::RHO, binding::INFO]
-            .iter()
-            .map(|&b| self.buf(b).clone())
-            .collect();
+        // A Verlet run's state one step back comes in the same readback.
+        let previous = self.verlet() && self.primed;
+        let mut wanted = vec![(binding::POS, 8), (binding::VEL, 8), (binding::RHO, 4), (binding::INFO, 4)];
+        if previous {
+            wanted.extend([(binding::VEL0, 8), (binding::RHO0, 4)]);
+        }
         let n = self.n as u64;
-        let b = self.read(&[
-            (&bufs[0], 0, 8 * n),
-            (&bufs[1], 0, 8 * n),
-            (&bufs[2], 0, 4 * n),
-            (&bufs[3], 0, 4 * n),
-        ]);
+        let bufs: Vec<(wgpu::Buffer, u64)> = wanted.iter().map(|&(b, size)| (self.buf(b).clone(), size * n)).collect();
+        let reads: Vec<(&wgpu::Buffer, u64, u64)> = bufs.iter().map(|(b, bytes)| (b, 0, *bytes)).collect();
+        let b = self.read(&reads);
         let lo = self.set.domain.0;
         let rho0 = self.set.sph.eos.rho0;
         let v2 = |b: &[u8]| -> Vec<[f32; 2]> { bytemuck::cast_slice::<u8, [f32; 2]>(b).to_vec() };
@@ -894,13 +893,9 @@ impl GpuFluid {
                 ))
             })
             .collect();
-        let previous = (self.verlet() && self.primed).then(|| {
-            let (vb, rb) = (self.buf(binding::VEL0).clone(), self.buf(binding::RHO0).clone());
-            let b = self.read(&[(&vb, 0, 8 * n), (&rb, 0, 4 * n)]);
-            VerletPrevious {
-                vel: v2(&b[0]).iter().map(|v| [v[0] as f64, v[1] as f64]).collect(),
-                rho: bytemuck::cast_slice::<u8, f32>(&b[1]).iter().map(|&r| r as f64 + rho0).collect(),
-            }
+        let previous = previous.then(|| VerletPrevious {
+            vel: v2(&b[4]).iter().map(|v| [v[0] as f64, v[1] as f64]).collect(),
+            rho: bytemuck::cast_slice::<u8, f32>(&b[5]).iter().map(|&r| r as f64 + rho0).collect(),
         });
         FluidState {
             pos,
