@@ -35,6 +35,7 @@ const FS_ELAPSED: u32 = 7u;    // time since the host's last advance (f32 bits)
 const FS_ELAPSED_C: u32 = 8u;  // its Kahan compensation (f32 bits)
 const FS_REMAIN: u32 = 9u;     // the host's stop: no step starts once elapsed >= remain
 const FS_STOP: u32 = 10u;      // 1 once the stop was reached (cleared by the host)
+const FS_EULER: u32 = 11u;     // 1: this Verlet step is an Euler step (set by the host per step)
 const FS_LOG: u32 = 16u;       // dt log: dt of step s at FS_LOG + s % log_cap
 
 struct Fluid {

@@ -3,7 +3,8 @@
 // rate Drho^n at n). vel0 and rho0 hold the velocities and density offsets
 // one step back (n - 1); the host fills them with the current state before
 // the first step. Step s of the run (the step counter after sph_dt) is an
-// Euler step when s is a multiple of VERLET_STEPS, else a leapfrog step:
+// Euler step when s is a multiple of VERLET_STEPS or the host set
+// fs[FS_EULER] for it (a coupled run whose dt changed), else a leapfrog step:
 //   leapfrog: v = v^{n-1} + 2 dt a, rho = rho^{n-1} + 2 dt Drho,
 //   Euler:    v = v^n + dt a,       rho = rho^n + dt Drho,
 //   both:     r = r^n + dt v^n + dt^2/2 a,
@@ -36,7 +37,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     }
     let dt = bitcast<f32>(atomicLoad(&fs[FS_DT]));
     let steps = atomicLoad(&fs[FS_STEPS]);
-    let euler = (steps % VERLET_STEPS) == 0u;
+    let euler = (steps % VERLET_STEPS) == 0u || atomicLoad(&fs[FS_EULER]) != 0u;
     let inf = info[i];
     let v = vel[i];
     let d = rho[i];

@@ -622,22 +622,6 @@ fn bad_fluid_input() {
             ],
         );
     }
-    // Verlet in a coupled case.
-    let boxc = include_str!("../xml_cases/fsi_momentum/Box_Def.xml");
-    let text = boxc.replace(
-        r#"<parameter key="StepAlgorithm" value="2""#,
-        r#"<parameter key="StepAlgorithm" value="1""#,
-    );
-    assert_ne!(text, boxc);
-    let (input, _, line) = gencase_fails("bad_fluid/verlet_coupled", "bad.xml", &text, &[]);
-    assert_says(
-        &line,
-        &[
-            &at(&input, line_of(&text, r#"key="StepAlgorithm""#)),
-            "StepAlgorithm = 1 (Verlet) with an LPM solid",
-            "needs 2 (symplectic)",
-        ],
-    );
     // An SPH parameter in a solid case.
     let text = edit(
         "<parameters>",

@@ -57,6 +57,120 @@ fn coupled_box_conserves_momentum_to_rounding() {
     }
 }
 
+/// The same box with DualSPHysics' Verlet step (StepAlgorithm 1, an Euler
+/// step every 40). The solid receives dt F^n of every step pair by pair,
+/// while the fluid's velocities leapfrog v^{n+1} = v^{n-1} + 2 dt a^n, so:
+/// - across a leapfrog step the leapfrog momentum (P_f^n + P_f^{n-1}) / 2 +
+///   P_s^n is conserved to rounding;
+/// - across an Euler step fluid plus solid, P_f^n + P_s^n, is;
+/// - neither is conserved over the whole run: every Euler step moves the
+///   leapfrog momentum by the split between the two interleaved velocity
+///   sequences. Measured 0.87 % (E = 1e7 Pa) and 0.035 % (1e9: its fluid
+///   steps are its short solid steps) of the initial 10 kg/s in this
+///   impulsive start, 0.53 % and 0.012 % at the first Euler step (the
+///   first step kicks by 2 dt from rest, as DualSPHysics' does).
+#[test]
+fn coupled_box_with_the_verlet_step_exchanges_momentum_pair_by_pair() {
+    for e in ["1e7", "1e9"] {
+        let d = pipeline(
+            "xml_cases/fsi_momentum/Box_Def.xml",
+            &format!("fsi_box_verlet_{e}"),
+            &[("E", e), ("step", "1")],
+            &["--threads", "2", "--precision", "f64"],
+        );
+        let rows = csv(&d.join("Fsi.csv"));
+        let p0 = rows[0][6];
+        assert!((p0 - 10.0).abs() < 1e-12, "initial momentum {p0}");
+        // A row at every fluid step (E >= 1e7: no fluid step is shorter
+        // than the solid's).
+        assert!(rows.windows(2).all(|w| w[1][1] == w[0][1] + 1.0), "a row at every fluid step");
+        let leapfrog = |k: usize| 0.5 * (rows[k][2] + rows[k - 1][2]) + rows[k][4];
+        let (mut lf_worst, mut euler_worst, mut euler_steps) = (0.0f64, 0.0f64, 0);
+        for k in 2..rows.len() {
+            let n = rows[k][1] as u64;
+            if n % 40 == 0 {
+                euler_worst = euler_worst.max((rows[k][6] - rows[k - 1][6]).abs() / p0);
+                euler_steps += 1;
+            } else {
+                lf_worst = lf_worst.max((leapfrog(k) - leapfrog(k - 1)).abs() / p0);
+            }
+        }
+        let (dev_x, dev_z, solid_max) = box_momentum_drift(&rows);
+        println!(
+            "FSI box, Verlet, E = {e} Pa: {} steps ({euler_steps} Euler steps); leapfrog momentum across leapfrog steps {lf_worst:.2e}, fluid plus solid across Euler steps {euler_worst:.2e}; over the run |dP_x|/P = {dev_x:.2e}, |P_z|/P = {dev_z:.2e}; box up to {solid_max:.3} kg/s",
+            rows.len() - 1
+        );
+        assert!(euler_steps >= 15, "Euler steps {euler_steps}");
+        assert!(
+            lf_worst < 1e-10,
+            "leapfrog momentum not conserved across a leapfrog step: {lf_worst:e}"
+        );
+        assert!(euler_worst < 1e-10, "momentum not conserved across an Euler step: {euler_worst:e}");
+        assert!(dev_x < 0.02 && dev_z < 1e-10, "momentum over the run: {dev_x:e} {dev_z:e}");
+        assert!(solid_max > 3.0, "the water must push the box: {solid_max}");
+    }
+}
+
+/// Case G's gate with the Verlet step (Dp = 5/3 mm, 0.06 s, before the root
+/// breaks): the water's force on the gate stays as smooth as with the
+/// symplectic step. Its step-to-step jitter (the rows every 0.1 ms less
+/// their 5-row running mean) stays below 5 N/m, against a mean force of
+/// 27-51 N/m. Measured per 10 ms window: 0.25-1.76 N/m, and 0.26-2.56 N/m
+/// symplectic. With two solid steps per fluid step (before the Verlet fluid
+/// step was held to one) it grew 0.95, 2.75, 10.2, 24.9, 35.5 N/m: a mode
+/// of the gate and the water beside it at about 12 kHz, which the leapfrog
+/// amplifies at w dt = 1.5.
+#[test]
+fn coupled_verlet_gate_force_stays_smooth() {
+    let text = std::fs::read_to_string(root().join("xml_cases/G_elastic_gate/GateBreak_Def.xml"))
+        .unwrap()
+        .replace(r#"<gauges interval="2e-3">"#, r#"<gauges interval="1e-4">"#);
+    assert!(text.contains(r#"<gauges interval="1e-4">"#));
+    let d = scratch("gate_verlet_smooth");
+    let xml = d.join("GateBreak_Def.xml");
+    std::fs::write(&xml, text).unwrap();
+    let mut jitter = Vec::new();
+    for step in ["1", "2"] {
+        let out = d.join(format!("step{step}"));
+        let g = gencase(xml.to_str().unwrap(), &out, &[("dp", "1.6666667e-3"), ("step", step)]);
+        assert!(g.status.success(), "gencase: {}", String::from_utf8_lossy(&g.stderr));
+        let s = solver(&out, &["--backend", "cpu", "--threads", "2", "--time-max", "0.06"]);
+        assert!(s.status.success(), "solver: {}", String::from_utf8_lossy(&s.stderr));
+        let rows = csv(&out.join("Fsi.csv"));
+        let f: Vec<f64> = rows.iter().map(|r| r[9]).collect();
+        // Windows of 10 ms from 10 ms on: (mean, RMS of row less running mean).
+        let w: Vec<(f64, f64)> = (1..6)
+            .map(|k| {
+                let seg = &f[k * 100..(k + 1) * 100];
+                let mean = seg.iter().sum::<f64>() / seg.len() as f64;
+                let hp: Vec<f64> = (2..seg.len() - 2)
+                    .map(|i| seg[i] - seg[i - 2..=i + 2].iter().sum::<f64>() / 5.0)
+                    .collect();
+                (mean, (hp.iter().map(|x| x * x).sum::<f64>() / hp.len() as f64).sqrt())
+            })
+            .collect();
+        println!(
+            "gate, StepAlgorithm {step}, {} fluid steps to 0.06 s ({} s): force on the gate (mean, jitter) per 10 ms from 10 ms: {:?}",
+            summary_value(&out, "fluid_steps"),
+            summary_value(&out, "wall_s"),
+            w.iter().map(|(m, j)| format!("{m:.1} +- {j:.2}")).collect::<Vec<_>>()
+        );
+        assert!(rows.len() >= 600, "rows every 0.1 ms: {}", rows.len());
+        assert!(
+            w.iter().all(|&(m, _)| (15.0..80.0).contains(&m)),
+            "the water pushes the gate: {w:?}"
+        );
+        jitter.push(w.iter().map(|w| w.1).fold(0.0, f64::max));
+    }
+    assert!(
+        jitter[0] < 5.0,
+        "Verlet: the force on the gate jitters by {:.2} N/m (symplectic {:.2})",
+        jitter[0],
+        jitter[1]
+    );
+    assert!(jitter[1] < 5.0, "symplectic: jitter {:.2} N/m", jitter[1]);
+}
+
 /// Case F without the crack at Dp = 2 mm (the plate two particles thick;
 /// c0 = 60 m/s as in the paper): the plate deflects under the suddenly
 /// applied 1373 Pa, reaches its first peak between 30 and 50 ms (paper about

@@ -223,3 +223,47 @@ fn moving_piston_on_the_gpu_matches_the_cpu() {
         );
     }
 }
+
+/// The coupled step with DualSPHysics' Verlet on the GPU: case F (cracked
+/// Rahimi plate) at Dp = 2 mm for 5 ms, GPU against CPU. The same fluid
+/// steps (within one) and the plate's mid-span deflection within 1e-4 at
+/// every probe sample after 1 ms (measured on lavapipe: 556 steps on both,
+/// 6.1e-6).
+#[test]
+fn coupled_verlet_plate_on_the_gpu_matches_the_cpu() {
+    if skip() {
+        return;
+    }
+    let case = "xml_cases/F_rahimi_plate/RahimiCrack_Def.xml";
+    let vars = [("dp", "2e-3"), ("tmax", "0.005"), ("step", "1")];
+    let cpu = pipeline(case, "rahimi_verlet_gpu_case_cpu", &vars, &["--backend", "cpu"]);
+    let gpu = pipeline(case, "rahimi_verlet_gpu_case_gpu", &vars, &["--backend", "gpu"]);
+    let steps = |d: &Path| -> i64 { summary_value(d, "fluid_steps").parse().unwrap() };
+    let (sc, sg) = (steps(&cpu), steps(&gpu));
+    let probe = |d: &Path| {
+        csv(&d.join("Probe_mid_low.csv"))
+            .into_iter()
+            .filter(|r| r.len() >= 3 && r[0].is_finite())
+            .map(|r| (r[0], r[2]))
+            .collect::<Vec<_>>()
+    };
+    let (pc, pg) = (probe(&cpu), probe(&gpu));
+    assert!(pc.len() > 10 && pc.len() == pg.len(), "{} and {} probe rows", pc.len(), pg.len());
+    let worst = pc
+        .iter()
+        .zip(&pg)
+        .filter(|(c, _)| c.0 > 1e-3)
+        .map(|(c, g)| {
+            assert!((c.0 - g.0).abs() < 1e-9, "probe times {} and {}", c.0, g.0);
+            ((g.1 - c.1) / c.1).abs()
+        })
+        .fold(0.0, f64::max);
+    let last = (pc.last().unwrap(), pg.last().unwrap());
+    println!(
+        "case F, Verlet, Dp = 2 mm, 5 ms: {sc} CPU and {sg} GPU fluid steps; mid-span deflection {:.4e} / {:.4e} m at {} s; worst difference after 1 ms {worst:.2e}",
+        last.0 .1, last.1 .1, last.0 .0
+    );
+    assert!((sc - sg).abs() <= 1, "fluid steps {sc} vs {sg}");
+    assert!(last.0 .1 < -1e-4, "the plate deflects: {}", last.0 .1);
+    assert!(worst < 1e-4, "GPU deflection {worst:.2e} off the CPU's");
+}

@@ -65,6 +65,7 @@ fn dam_break(dp: f64, col: (f64, f64), kernel: KernelKind, viscosity: Viscosity,
         rho_limits: (700.0, 1300.0),
         dt_min: 1e-3 * h / c0,
         integrator: Integrator::Symplectic,
+        euler_when_dt_changes: false,
     };
     let (mut kind, mut pos) = (Vec::new(), Vec::new());
     let wall0 = 3.0 * dp; // inner face of the left and bottom walls

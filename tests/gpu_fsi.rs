@@ -297,3 +297,51 @@ fn gpu_coupled_box_conserves_momentum() {
         }
     }
 }
+
+/// The closed box with the Verlet step on the GPU (6 ms, E = 1e7 Pa, an
+/// Euler step every 40): across a leapfrog step the leapfrog momentum
+/// (P_f^n + P_f^{n-1}) / 2 + P_s^n is conserved, across an Euler step fluid
+/// plus solid, both to float32 rounding (the CPU test in tests/fsi.rs holds
+/// them to 1e-10 in f64).
+#[test]
+fn gpu_coupled_box_with_the_verlet_step_exchanges_momentum_pair_by_pair() {
+    if gpu().is_none() {
+        return;
+    }
+    let d = scratch("gpu_fsi_box_verlet");
+    let xml = d.join("Box_Short.xml");
+    std::fs::write(
+        &xml,
+        box_text()
+            .replace(r#"key="TimeMax" value="0.05""#, r#"key="TimeMax" value="0.006""#)
+            .replace(r#"key="TimeOut" value="0.005""#, r#"key="TimeOut" value="0.003""#),
+    )
+    .unwrap();
+    let out = d.join("out");
+    let g = gencase(xml.to_str().unwrap(), &out, &[("step", "1")]);
+    assert!(g.status.success(), "gencase: {}", String::from_utf8_lossy(&g.stderr));
+    let s = solver(&out, &["--backend", "gpu", "--threads", "2"]);
+    assert!(s.status.success(), "solver: {}", String::from_utf8_lossy(&s.stderr));
+    let rows = csv(&out.join("Fsi.csv"));
+    let p0 = rows[0][6];
+    assert!(rows.windows(2).all(|w| w[1][1] == w[0][1] + 1.0), "a row at every fluid step");
+    let leapfrog = |k: usize| 0.5 * (rows[k][2] + rows[k - 1][2]) + rows[k][4];
+    let (mut lf, mut eu, mut euler_steps) = (0.0f64, 0.0f64, 0);
+    for k in 2..rows.len() {
+        if rows[k][1] as u64 % 40 == 0 {
+            eu = eu.max((rows[k][6] - rows[k - 1][6]).abs() / p0);
+            euler_steps += 1;
+        } else {
+            lf = lf.max((leapfrog(k) - leapfrog(k - 1)).abs() / p0);
+        }
+    }
+    let solid_max = rows.iter().map(|r| r[4]).fold(0.0, f64::max);
+    println!(
+        "GPU FSI box, Verlet (6 ms): {} steps ({euler_steps} Euler steps), leapfrog momentum across leapfrog steps {lf:.2e}, fluid plus solid across Euler steps {eu:.2e}, box up to {solid_max:.3} kg/s",
+        rows.len() - 1
+    );
+    assert!((p0 - 10.0).abs() < 1e-5, "initial momentum {p0}");
+    assert!(euler_steps >= 2, "Euler steps {euler_steps}");
+    assert!(lf < 1e-6 && eu < 1e-6, "momentum exchange: {lf:e} {eu:e}");
+    assert!(solid_max > 2.0, "the water must push the box: {solid_max}");
+}

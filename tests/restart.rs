@@ -164,6 +164,26 @@ fn restart_continues_a_coupled_fsi_run_bit_for_bit() {
     assert!(csv(&b.join("Fsi.csv")).len() > 10, "Fsi.csv rows expected every 0.2 ms");
 }
 
+/// The coupled case with the Verlet step (StepAlgorithm 1): the checkpoint
+/// holds the fluid one step back, the solid dummies included, and the
+/// Euler steps fall where the straight run has them (2 ms: 888 fluid
+/// steps, 22 of them Euler steps).
+#[test]
+fn restart_continues_a_coupled_verlet_run_bit_for_bit() {
+    let (a, b) = straight_and_restarted(
+        "xml_cases/F_rahimi_plate/RahimiCrack_Def.xml",
+        "restart_fsi_verlet",
+        &[("dp", "0.002"), ("tout", "0.001"), ("step", "1")],
+        &["--backend", "cpu", "--threads", "1"],
+        "0.002",
+        "0.004",
+        leftovers,
+    );
+    assert_same_outputs(&a, &b);
+    let case = std::fs::read_to_string(a.parent().unwrap().join("case.xml")).unwrap();
+    assert!(case.contains(r#"key="StepAlgorithm" value="1""#), "the Verlet case");
+}
+
 #[test]
 fn restart_continues_a_fluid_run_bit_for_bit() {
     cpu_continues_bit_for_bit(

@@ -72,6 +72,15 @@ pub struct FluidSettings {
     pub dt_min: f64,
     /// Time integration.
     pub integrator: Integrator,
+    /// Verlet: a step whose dt is not the previous step's (beyond 1e-9
+    /// relative: the equal sub-steps of an interval differ by rounding) is
+    /// an Euler step. Set for coupled runs, whose fluid steps are fitted to
+    /// the solid's step and so may jump (to a fraction dt_s / k with
+    /// another k) from one step to the next: the leapfrog kick 2 dt a^n
+    /// stands for the two steps around step n only where they are equal.
+    /// A fluid-only run's dt varies smoothly, as DualSPHysics' does, and
+    /// keeps its plain schedule.
+    pub euler_when_dt_changes: bool,
 }
 
 /// Fluid and boundary particles on the CPU.
@@ -790,7 +799,8 @@ impl CpuFluid {
 
     /// DualSPHysics' Verlet step ([`Integrator::Verlet`]): one interaction
     /// at n, dt from it, then the leapfrog update from n - 1 (or, every
-    /// `every`-th step, the Euler update from n). Boundaries stay at rest
+    /// `every`-th step or, with `euler_when_dt_changes`, where dt changed,
+    /// the Euler update from n). Boundaries stay at rest
     /// with rho >= rho0; solid dummies move r += dt v with rho >= rho0 and
     /// receive dt times the fluid's force at n.
     fn verlet_step(&mut self, choose: impl FnOnce(f64) -> f64, every: u32) -> Result<f64, String> {
@@ -805,7 +815,8 @@ impl CpuFluid {
             vel: self.vel.clone(),
             rho: self.rho.clone(),
         });
-        let euler = (self.steps + 1).is_multiple_of(u64::from(every.max(1)));
+        let euler = (self.steps + 1).is_multiple_of(u64::from(every.max(1)))
+            || (self.set.euler_when_dt_changes && self.steps > 0 && (dt - self.last_dt).abs() > 1e-9 * dt);
         let dt2 = if euler { dt } else { dt + dt };
         let dt205 = 0.5 * dt * dt;
         let rho_floor = self.set.sph.eos.rho0;
@@ -1131,6 +1142,7 @@ mod tests {
             rho_limits: (700.0, 1300.0),
             dt_min: 1e-9,
             integrator: Integrator::Symplectic,
+            euler_when_dt_changes: false,
         };
         let mut seed = 12345u64;
         let mut rnd = move || {
@@ -1252,6 +1264,7 @@ mod tests {
             rho_limits: (700.0, 1300.0),
             dt_min: 1e-9,
             integrator: Integrator::Verlet { steps: 4 },
+            euler_when_dt_changes: false,
         };
         let mut f = CpuFluid::new(set, vec![FluidKind::Fluid], vec![[0.5, 0.9]], vec![1000.0], vec![1e-3]);
         let dt = 0.2 * (1.5 * dp / g).sqrt().min(1.5 * dp / 20.0);

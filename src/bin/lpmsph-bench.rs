@@ -110,6 +110,7 @@ fn dam_break(n: usize, integrator: Integrator) -> (FluidSettings, Vec<FluidKind>
         rho_limits: (700.0, 1300.0),
         dt_min: 1e-4 * h / c0,
         integrator,
+        euler_when_dt_changes: false,
     };
     let (mut kind, mut pos) = (Vec::new(), Vec::new());
     for iz in 0..nz {

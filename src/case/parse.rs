@@ -997,12 +997,6 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         }
         let lookup = |k: &str| -> Option<(&Element, String)> { map.get(k).filter(|(_, v)| *v != "auto").map(|(e, v)| (*e, v.to_string())) };
         let options = super::fluid::parse_sph_options(&cx, &lookup)?;
-        if let (crate::stages::sph::Integrator::Verlet { .. }, false) = (options.integrator, no_solid) {
-            return Err(cx.err(
-                map["StepAlgorithm"].0,
-                "StepAlgorithm = 1 (Verlet) with an LPM solid: the coupling sums the fluid's forces back onto the solid pair by pair within the symplectic step, so a coupled case needs 2 (symplectic)".into(),
-            ));
-        }
         if !options.step_algorithm_given {
             warnings.push(
                 cx.err(

@@ -7,14 +7,25 @@
 //! synchronisation step s (time s dt_s) the solid's velocity is brought to
 //! the integer time (the first half kick), the fluid sees the solid where it
 //! is and moves on by N dt_s, with N = floor(dt_fluid / dt_s) (at least 1,
-//! at most the steps to the next output): one symplectic step of N dt_s, or,
+//! at most the steps to the next output, and 1 with the Verlet step, whose
+//! leapfrog needs the solid's modes resolved): one fluid step of N dt_s, or,
 //! where the fluid needs a step shorter than dt_s, several equal steps that
 //! end exactly at (s + 1) dt_s. The fluid's impulse J on each solid particle
 //! over that interval becomes the constant force J / (N dt_s) of the solid's
 //! next N steps, applied in the integrate stage (the half kick that opens
-//! step s and the one that closes step s + N - 1 included). The solid
-//! therefore receives exactly the impulse the fluid gave up: fluid plus
-//! solid conserve momentum to rounding, whatever N.
+//! step s and the one that closes step s + N - 1 included).
+//!
+//! Momentum. With the symplectic step the solid receives exactly the
+//! impulse the fluid gave up: fluid plus solid conserve momentum to
+//! rounding, whatever N. With DualSPHysics' Verlet step the solid receives
+//! dt F^n of every step, pair by pair, while the fluid's velocities leapfrog
+//! v^{n+1} = v^{n-1} + 2 dt a^n: what is conserved to rounding is the
+//! leapfrog momentum (P_f^n + P_f^{n-1}) / 2 + P_s^n, between Euler steps;
+//! an Euler step moves it by (P_f^n - P_f^{n-1} - dt F^n) / 2, the split
+//! between the two interleaved velocity sequences (docs/VALIDATION.md,
+//! "Verlet in coupled cases"). Where the fluid's step changes (equal
+//! sub-steps of a different number), the Verlet step is an Euler step
+//! (`FluidSettings::euler_when_dt_changes`).
 //!
 //! The fluid works per metre of depth; a solid particle of thickness t
 //! receives t times the force per metre.
@@ -72,6 +83,8 @@ pub struct Coupling<F: CoupledFluid = CpuFluid> {
     pub max_substeps: u64,
     /// Fluid steps before this invocation (a restart's).
     steps0: u64,
+    /// The fluid takes the Verlet step (at most one solid step per fluid step).
+    verlet: bool,
 }
 
 impl Coupling<CpuFluid> {
@@ -146,6 +159,7 @@ impl<F: CoupledFluid> Coupling<F> {
             parts_out_max: f.options.parts_out_max,
             syncs,
             max_substeps,
+            verlet: matches!(f.options.integrator, crate::stages::sph::Integrator::Verlet { .. }),
         })
     }
 
@@ -165,9 +179,20 @@ impl<F: CoupledFluid> Coupling<F> {
         }
     }
 
-    /// Sets the solid's step \[s\].
+    /// Sets the solid's step \[s\]. With the Verlet step, whose fluid steps
+    /// are at most one solid step (one interaction each), warns when the
+    /// symplectic step (two interactions per step, the solid sub-cycled)
+    /// would need fewer interactions.
     pub fn set_solid_dt(&mut self, dt: f64) {
         self.dt = dt;
+        let dt_f = 0.9 * self.cfl * self.resolved.h / self.resolved.c0;
+        let gain = 0.5 * dt_f / dt;
+        if self.verlet && gain > 1.05 {
+            log::warn!(
+                "StepAlgorithm 1 (Verlet) in a coupled case: every fluid step is one solid step of {dt:.4e} s (the leapfrog must resolve the solid's modes), {:.1} times shorter than the fluid's own {dt_f:.4e} s; StepAlgorithm 2 (symplectic) sub-cycles the solid and would take about {gain:.1} times fewer interactions",
+                dt_f / dt
+            );
+        }
     }
 
     /// True when step `step` synchronises solid and fluid.
@@ -201,10 +226,17 @@ impl<F: CoupledFluid> Coupling<F> {
             )
         };
         let t_end_of = |n: u64| (step + n) as f64 * dt_s;
+        // With Verlet a fluid step is at most one solid step: the leapfrog
+        // v^{n+1} = v^{n-1} + 2 dt a^n follows a mode of frequency w only
+        // while w dt < 1 (the symplectic step while w dt < 2), and the
+        // solid's own modes drive the water at the wall; with two solid
+        // steps per fluid step case G's gate and the water beside it
+        // oscillate at 12 kHz, growing (docs/VALIDATION.md).
+        let most = if self.verlet { 1 } else { max_n };
         self.fluid
             .step_with(&mut |dv| {
                 if dv >= dt_s {
-                    n = ((dv / dt_s).floor() as u64).clamp(1, max_n);
+                    n = ((dv / dt_s).floor() as u64).clamp(1, most);
                     n as f64 * dt_s
                 } else {
                     dt_s / (dt_s / dv).ceil()

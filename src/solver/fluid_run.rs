@@ -136,6 +136,7 @@ pub fn build(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidResolved
         rho_limits: f.options.rho_limits,
         dt_min: r.dt_min,
         integrator: f.options.integrator,
+        euler_when_dt_changes: !all.solid.is_empty(),
     };
     let n = all.fluid.len() + all.walls.len() + all.solid.len();
     let mut kind = Vec::with_capacity(n);

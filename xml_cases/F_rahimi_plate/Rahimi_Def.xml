@@ -17,6 +17,7 @@
     <casedef>
         <vars>
             <var name="dp" value="0.25e-3" units_comment="m" comment="paper: 0.25e-3 and 0.125e-3" />
+            <var name="step" value="2" comment="StepAlgorithm: 2 symplectic (fluid plus solid momentum to rounding), 1 Verlet (VerletSteps 40: one interaction a step, each fluid step at most one solid step, momentum conserved only between Euler steps; docs/VALIDATION.md, Verlet in coupled cases)" />
             <var name="c0" value="60" units_comment="m/s" comment="paper and Rahimi: 60" />
             <var name="tmax" value="0.08" units_comment="s" />
             <var name="E" value="10e6" units_comment="Pa" comment="the stability suite puts steel here (210e9, rho 7800)" />
@@ -85,7 +86,7 @@
             </gauges>
         </special>
         <parameters>
-            <parameter key="StepAlgorithm" value="2" comment="symplectic (a coupled case needs it)" />
+            <parameter key="StepAlgorithm" value="${step}" comment="2 symplectic, 1 Verlet" />
             <parameter key="Kernel" value="2" comment="wendland" />
             <parameter key="ViscoTreatment" value="2" comment="laminar+sps" />
             <parameter key="Visco" value="1e-6" units_comment="m^2/s" />

@@ -26,6 +26,7 @@
     <casedef>
         <vars>
             <var name="dp" value="1.25e-3" units_comment="m" comment="the test runs 2.5e-3" />
+            <var name="step" value="2" comment="StepAlgorithm: 2 symplectic (fluid plus solid momentum to rounding), 1 Verlet (VerletSteps 40: one interaction a step, each fluid step at most one solid step, momentum conserved only between Euler steps; docs/VALIDATION.md, Verlet in coupled cases)" />
             <var name="tmax" value="0.4" units_comment="s" />
         </vars>
         <constantsdef>
@@ -91,7 +92,7 @@
             </gauges>
         </special>
         <parameters>
-            <parameter key="StepAlgorithm" value="2" comment="symplectic (a coupled case needs it)" />
+            <parameter key="StepAlgorithm" value="${step}" comment="2 symplectic, 1 Verlet" />
             <parameter key="Kernel" value="2" comment="wendland" />
             <parameter key="ViscoTreatment" value="2" comment="laminar+sps" />
             <parameter key="Visco" value="1e-6" units_comment="m^2/s" />

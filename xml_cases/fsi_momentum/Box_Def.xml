@@ -12,6 +12,7 @@
         <vars>
             <var name="dp" value="0.005" units_comment="m" />
             <var name="vx" value="1" units_comment="m/s" />
+            <var name="step" value="2" comment="StepAlgorithm: 2 symplectic (momentum to rounding), 1 Verlet" />
             <var name="E" value="1e7" units_comment="Pa" comment="the test also runs 1e9 (10 solid steps per fluid step) and 1e4 (several fluid steps per solid step)" />
         </vars>
         <constantsdef>
@@ -55,7 +56,7 @@
     </casedef>
     <execution>
         <parameters>
-            <parameter key="StepAlgorithm" value="2" comment="symplectic (a coupled case needs it)" />
+            <parameter key="StepAlgorithm" value="${step}" comment="1 verlet, 2 symplectic" />
             <parameter key="Kernel" value="2" comment="wendland" />
             <parameter key="ViscoTreatment" value="1" comment="artificial" />
             <parameter key="Visco" value="0.05" />

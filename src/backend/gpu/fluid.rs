@@ -106,6 +106,9 @@ pub struct GpuFluid {
 
 /// Word of the device's fluid state that counts the steps (FS_STEPS of sph_common.wgsl).
 const FS_STEPS_WORD: usize = 2;
+/// Word of the device's fluid state that makes the next Verlet step an
+/// Euler step (FS_EULER of sph_common.wgsl).
+const FS_EULER_WORD: usize = 11;
 
 fn dispatch_dims(items: usize, max_dim: u32) -> [u32; 2] {
     let total = (items as u32).div_ceil(WORKGROUP).max(1);
@@ -437,8 +440,9 @@ impl GpuFluid {
     fn arm(&mut self, remain: f32) {
         let fs = self.buf(binding::FSTATE);
         let q = &self.ctx.queue;
-        // Words 7-10: elapsed, its compensation, time left, stop flag.
-        q.write_buffer(fs, 28, bytemuck::cast_slice(&[0.0f32, 0.0, remain, 0.0]));
+        // Words 7-11: elapsed, its compensation, time left, stop flag, no
+        // forced Euler step.
+        q.write_buffer(fs, 28, bytemuck::cast_slice(&[0.0f32, 0.0, remain, 0.0, 0.0]));
     }
 
     fn pipe(&self, s: Stage) -> &Pipe {
@@ -832,6 +836,10 @@ impl GpuFluid {
         let dt32 = dt as f32;
         let q = &self.ctx.queue;
         q.write_buffer(&fs, 0, bytemuck::bytes_of(&dt32.to_bits()));
+        // As CpuFluid::verlet_step: with `euler_when_dt_changes`, a step
+        // whose dt is not the previous one's is an Euler step.
+        let euler = self.set.euler_when_dt_changes && steps > 1 && (dt - self.last_dt).abs() > 1e-9 * dt;
+        q.write_buffer(&fs, 4 * FS_EULER_WORD as u64, bytemuck::bytes_of(&(euler as u32)));
         q.write_buffer(
             &fs,
             4 * (FS_LOG + (steps - 1) % LOG_CAP) as u64,
