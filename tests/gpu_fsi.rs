@@ -25,6 +25,21 @@ fn box_text() -> String {
     std::fs::read_to_string(root().join("xml_cases/fsi_momentum/Box_Def.xml")).expect("box case")
 }
 
+/// The box case cut to 6 ms (outputs every 3 ms) in scratch folder `name`:
+/// (the folder, the case file).
+fn short_box(name: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    let d = scratch(name);
+    let xml = d.join("Box_Short.xml");
+    std::fs::write(
+        &xml,
+        box_text()
+            .replace(r#"key="TimeMax" value="0.05""#, r#"key="TimeMax" value="0.006""#)
+            .replace(r#"key="TimeOut" value="0.005""#, r#"key="TimeOut" value="0.003""#),
+    )
+    .unwrap();
+    (d, xml)
+}
+
 /// The box case's fluid with its solid dummies displaced and moving, masses
 /// varied (fluid +-10 %, dummies 3 x: the pair terms must use m_I = m_i),
 /// and perturbed fluid velocities. `visc`: the ViscoTreatment parameter.
@@ -259,15 +274,7 @@ fn gpu_coupled_box_conserves_momentum() {
     if gpu().is_none() {
         return;
     }
-    let d = scratch("gpu_fsi_box");
-    let xml = d.join("Box_Short.xml");
-    std::fs::write(
-        &xml,
-        box_text()
-            .replace(r#"key="TimeMax" value="0.05""#, r#"key="TimeMax" value="0.006""#)
-            .replace(r#"key="TimeOut" value="0.005""#, r#"key="TimeOut" value="0.003""#),
-    )
-    .unwrap();
+    let (d, xml) = short_box("gpu_fsi_box");
     for e in ["1e7", "1e9", "1e4"] {
         let out = d.join(format!("out_{e}"));
         let g = gencase(xml.to_str().unwrap(), &out, &[("E", e)]);
@@ -308,15 +315,7 @@ fn gpu_coupled_box_with_the_verlet_step_exchanges_momentum_pair_by_pair() {
     if gpu().is_none() {
         return;
     }
-    let d = scratch("gpu_fsi_box_verlet");
-    let xml = d.join("Box_Short.xml");
-    std::fs::write(
-        &xml,
-        box_text()
-            .replace(r#"key="TimeMax" value="0.05""#, r#"key="TimeMax" value="0.006""#)
-            .replace(r#"key="TimeOut" value="0.005""#, r#"key="TimeOut" value="0.003""#),
-    )
-    .unwrap();
+    let (d, xml) = short_box("gpu_fsi_box_verlet");
     let out = d.join("out");
     let g = gencase(xml.to_str().unwrap(), &out, &[("step", "1")]);
     assert!(g.status.success(), "gencase: {}", String::from_utf8_lossy(&g.stderr));
