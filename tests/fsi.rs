@@ -111,6 +111,32 @@ fn coupled_box_with_the_verlet_step_exchanges_momentum_pair_by_pair() {
     }
 }
 
+/// With the Verlet step a coupled fluid step is at most one solid step, so
+/// the solver warns, with the factor, where the solid's step is much shorter
+/// than the fluid's and the symplectic step would take fewer interactions:
+/// the box at E = 1e9 Pa (17 solid steps in the fluid's own step: about 8.5
+/// times fewer), not at E = 1e7 Pa (2: 1.0), nor with the symplectic step.
+#[test]
+fn coupled_verlet_warns_where_the_symplectic_step_is_cheaper() {
+    for (e, step, warns) in [("1e9", "1", true), ("1e7", "1", false), ("1e9", "2", false)] {
+        let d = scratch(&format!("fsi_box_verlet_warning_{e}_{step}"));
+        let g = gencase("xml_cases/fsi_momentum/Box_Def.xml", &d, &[("E", e), ("step", step)]);
+        assert!(g.status.success(), "gencase: {}", String::from_utf8_lossy(&g.stderr));
+        let s = solver(&d, &["--threads", "1", "--time-max", "1e-4"]);
+        assert!(s.status.success(), "solver: {}", String::from_utf8_lossy(&s.stderr));
+        let err = String::from_utf8_lossy(&s.stderr);
+        let line = err.lines().find(|l| l.contains("StepAlgorithm 1 (Verlet) in a coupled case"));
+        println!("E = {e} Pa, StepAlgorithm {step}: {line:?}");
+        assert_eq!(line.is_some(), warns, "E = {e}, step {step}: {err}");
+        if let Some(l) = line {
+            assert!(
+                l.contains("17.0 times shorter") && l.contains("about 8.5 times fewer interactions"),
+                "{l}"
+            );
+        }
+    }
+}
+
 /// Case G's gate with the Verlet step (Dp = 5/3 mm, 0.06 s, before the root
 /// breaks): the water's force on the gate stays as smooth as with the
 /// symplectic step. Its step-to-step jitter (the rows every 0.1 ms less
