@@ -261,17 +261,20 @@ fn gpu_restart_continues_solid_fluid_and_coupled_runs_bit_for_bit() {
         leftovers,
     );
     assert_same_outputs(&a, &b);
-    // The coupled case, as a long GPU run split into calls would be.
-    let (a, b) = straight_and_restarted(
-        "xml_cases/F_rahimi_plate/RahimiCrack_Def.xml",
-        "restart_gpu_fsi",
-        &[("dp", "0.002"), ("tout", "0.0005")],
-        &["--backend", "gpu"],
-        "0.001",
-        "0.002",
-        leftovers,
-    );
-    assert_same_outputs(&a, &b);
+    // The coupled case, as a long GPU run split into calls would be, with
+    // either step.
+    for (name, step) in [("restart_gpu_fsi", "2"), ("restart_gpu_fsi_verlet", "1")] {
+        let (a, b) = straight_and_restarted(
+            "xml_cases/F_rahimi_plate/RahimiCrack_Def.xml",
+            name,
+            &[("dp", "0.002"), ("tout", "0.0005"), ("step", step)],
+            &["--backend", "gpu"],
+            "0.001",
+            "0.002",
+            leftovers,
+        );
+        assert_same_outputs(&a, &b);
+    }
 }
 
 /// The solver's error: exactly one line, non-zero exit.
