@@ -9,7 +9,8 @@
 # built here and carried (run's carry: ["bench/bin"]). Environment:
 #   SIZES (default 10000,100000,1000000,4000000), FLUID_SIZES (10000,100000,1000000),
 #   SECONDS_PER (2), THREADS (all cores),
-#   CASE_A_DP (5e-5), CASE_D_DP (6.25e-5: 10^6 particles), SKIP_CASE_D=1 to leave it out.
+#   CASE_A_DP (5e-5), CASE_D_DP (6.25e-5: 10^6 particles), SKIP_CASE_D=1 to leave it out,
+#   CASE_F_DP (1.25e-4), CASE_F_TMAX (2e-3), CASE_F_STEP (2 symplectic, 1 Verlet), SKIP_CASE_F=1.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 bin=bench/bin
@@ -79,8 +80,9 @@ if [ -z "${SKIP_CASE_F:-}" ]; then
     # at the paper's Dp = 0.125 mm (about 1.1 million particles), then on to
     # the failure when the budget allows (CASE_F_TMAX).
     dp=${CASE_F_DP:-1.25e-4}
-    echo "== case F (cracked Rahimi plate) at Dp = $dp m, coupled, on the GPU"
-    "$bin/gencase" xml_cases/F_rahimi_plate/RahimiCrack_Def.xml "$work/caseF" --var dp="$dp" --var tmax="${CASE_F_TMAX:-2e-3}" --quiet
+    step=${CASE_F_STEP:-2}
+    echo "== case F (cracked Rahimi plate) at Dp = $dp m, coupled, StepAlgorithm $step, on the GPU"
+    "$bin/gencase" xml_cases/F_rahimi_plate/RahimiCrack_Def.xml "$work/caseF" --var dp="$dp" --var tmax="${CASE_F_TMAX:-2e-3}" --var step="$step" --quiet
     /usr/bin/time -f "case F dp=$dp gpu: %e s wall" "$bin/lpmsph-solver" "$work/caseF" --backend gpu --quiet
     grep -E "^(backend|particles|steps|wall_s|fluid_side_particles|fluid_steps|fluid_particle_steps_per_s|first_fracture)" "$work/caseF/Run.summary"
 fi
