@@ -598,3 +598,48 @@ fn dt_collapse_is_reported_and_leaves_the_state() {
     assert!(st.excluded.iter().all(|e| e.is_none()));
     let _ = Exclusion::Density;
 }
+
+/// Verlet with `euler_when_dt_changes` (coupled runs): 60 steps whose dt is
+/// chosen as the coupling's fitted steps are, 0.9 of the variable dt in runs
+/// of 5 then 0.6 of it, so the dt changes every 5 steps. GPU and CPU take
+/// the same Euler steps where it changes: positions within 1e-4 dp and
+/// densities 1e-7, and the tolerance sees the rule: the same steps on the
+/// CPU without it end more than 10 tolerances away. Measured on lavapipe:
+/// 2.1e-5 dp and 2.9e-8; without the rule 1.6e-3 dp.
+#[test]
+fn verlet_steps_whose_dt_changes_are_euler_steps_on_both_backends() {
+    let Some(ctx) = gpu() else { return };
+    let mut s = dam_break(
+        0.01,
+        (0.12, 0.24),
+        KernelKind::Wendland,
+        Viscosity::Artificial(0.05),
+        DensityDiffusion::Fourtakas(0.1),
+    );
+    s.set.integrator = Integrator::Verlet { steps: 40 };
+    s.set.euler_when_dt_changes = true;
+    let factor = |k: usize| if (k / 5) % 2 == 0 { 0.9 } else { 0.6 };
+    // The dt of each step fixed once (from the CPU run), so that both
+    // backends and the run without the rule take the same steps.
+    let mut c = CpuFluid::new(s.set, s.kind.clone(), s.pos.clone(), s.rho.clone(), s.mass.clone());
+    let mut dts = Vec::new();
+    for k in 0..60 {
+        dts.push(c.step_with(|d| factor(k) * d).unwrap());
+    }
+    let mut g = gpu_fluid(ctx, &s);
+    for (k, &dt) in dts.iter().enumerate() {
+        let dg = g.step_with(|d| dt.min(d)).unwrap();
+        assert!((dg / dt - 1.0).abs() < 1e-6, "step {k}: GPU dt {dg:e}, CPU {dt:e}");
+    }
+    let (ep, er) = compare_states(&s, &FluidState::of_cpu(&c), &g.read_state());
+    let mut plain_set = s.set;
+    plain_set.euler_when_dt_changes = false;
+    let mut p = CpuFluid::new(plain_set, s.kind.clone(), s.pos.clone(), s.rho.clone(), s.mass.clone());
+    for &dt in &dts {
+        p.step_with(|d| dt.min(d)).unwrap();
+    }
+    let (pp, _) = compare_states(&s, &FluidState::of_cpu(&c), &FluidState::of_cpu(&p));
+    println!("Verlet with an Euler step where dt changes, 60 steps (11 changes): GPU against CPU positions {ep:.2e} dp, densities {er:.2e}; without the rule {pp:.2e} dp away");
+    assert!(ep < 1e-4 && er < 1e-7, "GPU against CPU: positions {ep:.2e} dp, densities {er:.2e}");
+    assert!(pp > 10.0 * 1e-4, "without the rule only {pp:.2e} dp away");
+}
