@@ -83,18 +83,7 @@ fn coupled_box_with_the_verlet_step_exchanges_momentum_pair_by_pair() {
         assert!((p0 - 10.0).abs() < 1e-12, "initial momentum {p0}");
         // A row at every fluid step (E >= 1e7: no fluid step is shorter
         // than the solid's).
-        assert!(rows.windows(2).all(|w| w[1][1] == w[0][1] + 1.0), "a row at every fluid step");
-        let leapfrog = |k: usize| 0.5 * (rows[k][2] + rows[k - 1][2]) + rows[k][4];
-        let (mut lf_worst, mut euler_worst, mut euler_steps) = (0.0f64, 0.0f64, 0);
-        for k in 2..rows.len() {
-            let n = rows[k][1] as u64;
-            if n % 40 == 0 {
-                euler_worst = euler_worst.max((rows[k][6] - rows[k - 1][6]).abs() / p0);
-                euler_steps += 1;
-            } else {
-                lf_worst = lf_worst.max((leapfrog(k) - leapfrog(k - 1)).abs() / p0);
-            }
-        }
+        let (lf_worst, euler_worst, euler_steps) = verlet_momentum_exchange(&rows);
         let (dev_x, dev_z, solid_max) = box_momentum_drift(&rows);
         println!(
             "FSI box, Verlet, E = {e} Pa: {} steps ({euler_steps} Euler steps); leapfrog momentum across leapfrog steps {lf_worst:.2e}, fluid plus solid across Euler steps {euler_worst:.2e}; over the run |dP_x|/P = {dev_x:.2e}, |P_z|/P = {dev_z:.2e}; box up to {solid_max:.3} kg/s",

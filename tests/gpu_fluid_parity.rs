@@ -192,6 +192,24 @@ fn cpu_interaction(s: &Scene, vel: &[[f64; 2]], sps_term: bool) -> (Vec<[f64; 4]
 }
 
 /// A GPU fluid at a scene's state (at rest).
+fn cpu_fluid(s: &Scene) -> CpuFluid {
+    CpuFluid::new(s.set, s.kind.clone(), s.pos.clone(), s.rho.clone(), s.mass.clone())
+}
+
+/// The dam break at Dp = 0.01 m (Wendland, artificial viscosity 0.05,
+/// Fourtakas 0.1) with DualSPHysics' Verlet step (VerletSteps 40).
+fn verlet_dam_break() -> Scene {
+    let mut s = dam_break(
+        0.01,
+        (0.12, 0.24),
+        KernelKind::Wendland,
+        Viscosity::Artificial(0.05),
+        DensityDiffusion::Fourtakas(0.1),
+    );
+    s.set.integrator = Integrator::Verlet { steps: 40 };
+    s
+}
+
 fn gpu_fluid(ctx: Arc<GpuContext>, s: &Scene) -> GpuFluid {
     GpuFluid::new(ctx, s.set, s.kind.clone(), s.pos.clone(), s.rho.clone(), s.mass.clone()).expect("GPU fluid builds")
 }
@@ -419,7 +437,7 @@ fn compare_states(s: &Scene, c: &FluidState, g: &FluidState) -> (f64, f64) {
 /// sequence, then the states.
 fn multi_step(name: &str, s: Scene, steps: usize, tol_pos_dp: f64, tol_rho: f64, tol_dt: f64) {
     let Some(ctx) = gpu() else { return };
-    let mut c = CpuFluid::new(s.set, s.kind.clone(), s.pos.clone(), s.rho.clone(), s.mass.clone());
+    let mut c = cpu_fluid(&s);
     let mut g = gpu_fluid(ctx, &s);
     let mut edt = 0.0f64;
     for k in 0..steps {
@@ -487,7 +505,7 @@ fn fifty_verlet_steps_of_a_dam_break_with_euler_steps() {
     let mut s = dam_break_with_strays(KernelKind::Wendland, Viscosity::Artificial(0.05), DensityDiffusion::Fourtakas(0.1));
     s.set.integrator = Integrator::Verlet { steps: 7 };
     let steps_of = |s: &Scene, n: usize| {
-        let mut c = CpuFluid::new(s.set, s.kind.clone(), s.pos.clone(), s.rho.clone(), s.mass.clone());
+        let mut c = cpu_fluid(s);
         for _ in 0..n {
             c.step().unwrap();
         }
@@ -507,15 +525,8 @@ fn fifty_verlet_steps_of_a_dam_break_with_euler_steps() {
 #[test]
 fn verlet_state_one_step_back_carries_through_a_restore() {
     let Some(ctx) = gpu() else { return };
-    let mut s = dam_break(
-        0.01,
-        (0.12, 0.24),
-        KernelKind::Wendland,
-        Viscosity::Artificial(0.05),
-        DensityDiffusion::Fourtakas(0.1),
-    );
-    s.set.integrator = Integrator::Verlet { steps: 40 };
-    let mut c = CpuFluid::new(s.set, s.kind.clone(), s.pos.clone(), s.rho.clone(), s.mass.clone());
+    let s = verlet_dam_break();
+    let mut c = cpu_fluid(&s);
     for _ in 0..30 {
         c.step().unwrap();
     }
@@ -552,7 +563,7 @@ fn advance_takes_the_cpu_loop_steps_and_queues_them() {
         Viscosity::Artificial(0.05),
         DensityDiffusion::Fourtakas(0.1),
     );
-    let mut c = CpuFluid::new(s.set, s.kind.clone(), s.pos.clone(), s.rho.clone(), s.mass.clone());
+    let mut c = cpu_fluid(&s);
     let mut g = gpu_fluid(ctx, &s);
     let mut targets = Vec::new();
     for t in [2e-3, 2.5e-3, 5e-3, 1e-2] {
@@ -585,7 +596,7 @@ fn dt_collapse_is_reported_and_leaves_the_state() {
         DensityDiffusion::None,
     );
     s.set.dt_min = 1.0;
-    let mut c = CpuFluid::new(s.set, s.kind.clone(), s.pos.clone(), s.rho.clone(), s.mass.clone());
+    let mut c = cpu_fluid(&s);
     let mut g = gpu_fluid(ctx, &s);
     let ec = c.step().unwrap_err();
     let eg = g.step().unwrap_err();
@@ -609,19 +620,12 @@ fn dt_collapse_is_reported_and_leaves_the_state() {
 #[test]
 fn verlet_steps_whose_dt_changes_are_euler_steps_on_both_backends() {
     let Some(ctx) = gpu() else { return };
-    let mut s = dam_break(
-        0.01,
-        (0.12, 0.24),
-        KernelKind::Wendland,
-        Viscosity::Artificial(0.05),
-        DensityDiffusion::Fourtakas(0.1),
-    );
-    s.set.integrator = Integrator::Verlet { steps: 40 };
+    let mut s = verlet_dam_break();
     s.set.euler_when_dt_changes = true;
     let factor = |k: usize| if (k / 5) % 2 == 0 { 0.9 } else { 0.6 };
     // The dt of each step fixed once (from the CPU run), so that both
     // backends and the run without the rule take the same steps.
-    let mut c = CpuFluid::new(s.set, s.kind.clone(), s.pos.clone(), s.rho.clone(), s.mass.clone());
+    let mut c = cpu_fluid(&s);
     let mut dts = Vec::new();
     for k in 0..60 {
         dts.push(c.step_with(|d| factor(k) * d).unwrap());
@@ -632,9 +636,9 @@ fn verlet_steps_whose_dt_changes_are_euler_steps_on_both_backends() {
         assert!((dg / dt - 1.0).abs() < 1e-6, "step {k}: GPU dt {dg:e}, CPU {dt:e}");
     }
     let (ep, er) = compare_states(&s, &FluidState::of_cpu(&c), &g.read_state());
-    let mut plain_set = s.set;
-    plain_set.euler_when_dt_changes = false;
-    let mut p = CpuFluid::new(plain_set, s.kind.clone(), s.pos.clone(), s.rho.clone(), s.mass.clone());
+    let mut plain = s.clone();
+    plain.set.euler_when_dt_changes = false;
+    let mut p = cpu_fluid(&plain);
     for &dt in &dts {
         p.step_with(|d| dt.min(d)).unwrap();
     }

@@ -323,17 +323,7 @@ fn gpu_coupled_box_with_the_verlet_step_exchanges_momentum_pair_by_pair() {
     assert!(s.status.success(), "solver: {}", String::from_utf8_lossy(&s.stderr));
     let rows = csv(&out.join("Fsi.csv"));
     let p0 = rows[0][6];
-    assert!(rows.windows(2).all(|w| w[1][1] == w[0][1] + 1.0), "a row at every fluid step");
-    let leapfrog = |k: usize| 0.5 * (rows[k][2] + rows[k - 1][2]) + rows[k][4];
-    let (mut lf, mut eu, mut euler_steps) = (0.0f64, 0.0f64, 0);
-    for k in 2..rows.len() {
-        if rows[k][1] as u64 % 40 == 0 {
-            eu = eu.max((rows[k][6] - rows[k - 1][6]).abs() / p0);
-            euler_steps += 1;
-        } else {
-            lf = lf.max((leapfrog(k) - leapfrog(k - 1)).abs() / p0);
-        }
-    }
+    let (lf, eu, euler_steps) = verlet_momentum_exchange(&rows);
     let solid_max = rows.iter().map(|r| r[4]).fold(0.0, f64::max);
     println!(
         "GPU FSI box, Verlet (6 ms): {} steps ({euler_steps} Euler steps), leapfrog momentum across leapfrog steps {lf:.2e}, fluid plus solid across Euler steps {eu:.2e}, box up to {solid_max:.3} kg/s",

@@ -83,6 +83,16 @@ pub struct FluidSettings {
     pub euler_when_dt_changes: bool,
 }
 
+impl FluidSettings {
+    /// True when a Verlet step of `dt` after `steps_before` steps, the last
+    /// of them `last_dt`, is an Euler step out of its schedule
+    /// ([`Self::euler_when_dt_changes`]): the one rule of both backends
+    /// (`CpuFluid::verlet_step`, the host's FS_EULER word on the GPU).
+    pub fn forced_euler(&self, steps_before: u64, dt: f64, last_dt: f64) -> bool {
+        self.euler_when_dt_changes && steps_before > 0 && (dt - last_dt).abs() > 1e-9 * dt
+    }
+}
+
 /// Fluid and boundary particles on the CPU.
 pub struct CpuFluid {
     /// Settings.
@@ -815,8 +825,7 @@ impl CpuFluid {
             vel: self.vel.clone(),
             rho: self.rho.clone(),
         });
-        let euler = (self.steps + 1).is_multiple_of(u64::from(every.max(1)))
-            || (self.set.euler_when_dt_changes && self.steps > 0 && (dt - self.last_dt).abs() > 1e-9 * dt);
+        let euler = (self.steps + 1).is_multiple_of(u64::from(every.max(1))) || self.set.forced_euler(self.steps, dt, self.last_dt);
         let dt2 = if euler { dt } else { dt + dt };
         let dt205 = 0.5 * dt * dt;
         let rho_floor = self.set.sph.eos.rho0;

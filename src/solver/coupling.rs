@@ -163,15 +163,21 @@ impl<F: CoupledFluid> Coupling<F> {
         })
     }
 
+    /// The fluid's own step as the coupling fits the solid's to it:
+    /// dt_f = 0.9 CFL h / c0, below the fluid's acoustic step by more than
+    /// its viscous term shortens it at flow speeds up to 0.1 c0.
+    fn fluid_step(&self) -> f64 {
+        0.9 * self.cfl * self.resolved.h / self.resolved.c0
+    }
+
     /// The solid step to use instead of the stable `dt`: the largest
-    /// dt_f / k or k dt_f (k an integer) not above `dt`, with
-    /// dt_f = 0.9 CFL h / c0, below the fluid's acoustic step by more than its
-    /// viscous term shortens it at flow speeds up to 0.1 c0, so
-    /// that a fluid step holds a whole number of solid steps (or a solid step
-    /// a whole number of fluid steps) and the fluid is not held to a shorter
-    /// step than its own.
+    /// dt_f / k or k dt_f (k an integer) not above `dt`, with dt_f the
+    /// fluid's own step ([`Self::fluid_step`]), so that a fluid step holds
+    /// a whole number of solid steps (or a solid step a whole number of
+    /// fluid steps) and the fluid is not held to a shorter step than its
+    /// own.
     pub fn fit_solid_dt(&self, dt: f64) -> f64 {
-        let dt_f = 0.9 * self.cfl * self.resolved.h / self.resolved.c0;
+        let dt_f = self.fluid_step();
         if dt >= dt_f {
             dt_f * (dt / dt_f).floor()
         } else {
@@ -185,7 +191,7 @@ impl<F: CoupledFluid> Coupling<F> {
     /// would need fewer interactions.
     pub fn set_solid_dt(&mut self, dt: f64) {
         self.dt = dt;
-        let dt_f = 0.9 * self.cfl * self.resolved.h / self.resolved.c0;
+        let dt_f = self.fluid_step();
         let gain = 0.5 * dt_f / dt;
         if self.verlet && gain > 1.05 {
             log::warn!(

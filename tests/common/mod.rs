@@ -182,6 +182,27 @@ pub fn box_momentum_drift(rows: &[Vec<f64>]) -> (f64, f64, f64) {
     (dev_x, dev_z, solid_max)
 }
 
+/// The momentum exchange of a coupled Verlet run (VerletSteps 40) from
+/// `Fsi.csv` rows at every fluid step (asserted): the largest change,
+/// relative to the initial total, of the leapfrog momentum
+/// (P_f^n + P_f^{n-1}) / 2 + P_s^n across a leapfrog step and of fluid plus
+/// solid across an Euler step, and the number of Euler steps.
+pub fn verlet_momentum_exchange(rows: &[Vec<f64>]) -> (f64, f64, usize) {
+    assert!(rows.windows(2).all(|w| w[1][1] == w[0][1] + 1.0), "a row at every fluid step");
+    let p0 = rows[0][6];
+    let leapfrog = |k: usize| 0.5 * (rows[k][2] + rows[k - 1][2]) + rows[k][4];
+    let (mut lf, mut eu, mut euler_steps) = (0.0f64, 0.0f64, 0);
+    for k in 2..rows.len() {
+        if rows[k][1] as u64 % 40 == 0 {
+            eu = eu.max((rows[k][6] - rows[k - 1][6]).abs() / p0);
+            euler_steps += 1;
+        } else {
+            lf = lf.max((leapfrog(k) - leapfrog(k - 1)).abs() / p0);
+        }
+    }
+    (lf, eu, euler_steps)
+}
+
 /// The GPU adapter of the GPU tests, opened once per test binary. In CI a
 /// missing adapter fails the test; elsewhere `LPMSPH_SKIP_GPU=1` skips it
 /// (`None`).

@@ -836,9 +836,8 @@ impl GpuFluid {
         let dt32 = dt as f32;
         let q = &self.ctx.queue;
         q.write_buffer(&fs, 0, bytemuck::bytes_of(&dt32.to_bits()));
-        // As CpuFluid::verlet_step: with `euler_when_dt_changes`, a step
-        // whose dt is not the previous one's is an Euler step.
-        let euler = self.set.euler_when_dt_changes && steps > 1 && (dt - self.last_dt).abs() > 1e-9 * dt;
+        // The device's step count includes this step.
+        let euler = self.set.forced_euler(steps as u64 - 1, dt, self.last_dt);
         q.write_buffer(&fs, 4 * FS_EULER_WORD as u64, bytemuck::bytes_of(&(euler as u32)));
         q.write_buffer(
             &fs,
