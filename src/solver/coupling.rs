@@ -166,7 +166,7 @@ impl<F: CoupledFluid> Coupling<F> {
     /// The fluid's own step as the coupling fits the solid's to it:
     /// dt_f = 0.9 CFL h / c0, below the fluid's acoustic step by more than
     /// its viscous term shortens it at flow speeds up to 0.1 c0.
-    fn fluid_step(&self) -> f64 {
+    pub fn fluid_step(&self) -> f64 {
         0.9 * self.cfl * self.resolved.h / self.resolved.c0
     }
 
