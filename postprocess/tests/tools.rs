@@ -831,6 +831,33 @@ fn case_g_gate_breaks_off_and_falls_onto_the_floor_on_the_paper_timeline() {
 /// leaves it) continues from its Restart.bin, and study.csv measures what
 /// the uninterrupted study measured, digit for digit; after the case file
 /// changed, every run starts afresh.
+/// A study with a wall-time budget (a batch job): the run that reaches it
+/// stops with its checkpoint, the study ends with exit status 75 and says
+/// how to go on, and `--resume` continues that run to the end.
+#[test]
+fn study_wall_max_stops_with_its_run_and_resume_finishes_it() {
+    main_bin("gencase");
+    let out = scratch("study_wall_max");
+    let case = workspace().join("xml_cases/D_crack_branching/CaseD_Def.xml");
+    let args = [case.to_str().unwrap(), "--dp", "2e-3", "--out", out.to_str().unwrap()];
+    let mut budget = args.to_vec();
+    budget.extend(["--wall-max", "0"]);
+    let o = run(&tool("lpmsph-study"), &budget);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(75), "exit status of a stopped study: {err}");
+    assert!(err.contains("dp2e-3_cpu_f32 stopped before its end") && err.contains("--resume"), "{err}");
+    assert!(!out.join("study.summary").exists(), "a stopped study must not look complete");
+    let run_dir = out.join("runs/dp2e-3_cpu_f32");
+    assert!(!run_dir.join("Run.summary").exists() && run_dir.join("Restart.bin").exists());
+    let mut resumed = args.to_vec();
+    resumed.push("--resume");
+    let said = run_ok(&tool("lpmsph-study"), &resumed);
+    assert!(said.contains("dp2e-3_cpu_f32: continuing from its Restart.bin"), "{said}");
+    let s = std::fs::read_to_string(run_dir.join("Run.summary")).unwrap();
+    assert!(s.starts_with("status completed\n") && s.contains("restarted_from t "), "{s}");
+    assert!(out.join("study.summary").exists());
+}
+
 #[test]
 fn study_resume_reuses_finished_runs_and_continues_stopped_ones() {
     main_bin("gencase");

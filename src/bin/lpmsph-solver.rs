@@ -4,7 +4,7 @@
 
 use clap::Parser;
 use lpmsph::model::real::Precision;
-use lpmsph::solver::{run_case, BackendChoice, RunOptions};
+use lpmsph::solver::{run_case, BackendChoice, RunOptions, StopPolicy, EXIT_STOPPED};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -40,6 +40,23 @@ struct Args {
     /// one extends a finished run with --restart).
     #[arg(long, value_name = "SECONDS")]
     time_max: Option<f64>,
+    /// Stop with a checkpoint once this invocation has run this many seconds
+    /// of wall time (set it a few minutes below a batch job's limit). The
+    /// run writes an output where it stops, Run.summary says `status
+    /// stopped`, the exit status is 75, and --restart continues it. SIGTERM,
+    /// SIGINT (Ctrl-C), SIGUSR1 and SIGXCPU stop the run the same way; a
+    /// second SIGTERM or SIGINT ends it at once.
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    wall_max: Option<String>,
+}
+
+/// `--wall-max`: a finite number of seconds, zero or more.
+fn parse_wall_max(s: &Option<String>) -> Result<Option<f64>, String> {
+    match s.as_deref().map(|t| (t, t.trim().parse::<f64>())) {
+        None => Ok(None),
+        Some((_, Ok(x))) if x.is_finite() && x >= 0.0 => Ok(Some(x)),
+        Some((t, _)) => Err(format!("--wall-max {t}: expected a wall time in seconds (a finite number >= 0)")),
+    }
 }
 
 fn main() -> ExitCode {
@@ -48,6 +65,13 @@ fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(level))
         .format_target(false)
         .init();
+    let stop = match parse_wall_max(&args.wall_max).and_then(StopPolicy::with_signals) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("lpmsph-solver: error: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
     let opts = RunOptions {
         out_dir: args.out.clone().unwrap_or_else(|| args.casedir.clone()),
         case_dir: args.casedir,
@@ -57,10 +81,11 @@ fn main() -> ExitCode {
         backend: BackendChoice::parse(&args.backend).expect("clap checked the value"),
         restart: args.restart,
         time_max: args.time_max,
+        stop,
     };
     match run_case(&opts) {
         Ok(s) => {
-            if !args.quiet {
+            if !args.quiet && s.stopped.is_none() {
                 lpmsph::say!(
                     "lpmsph-solver: {} steps, t = {:.6e} s, {:.2} s wall, {}{}",
                     s.steps,
@@ -77,7 +102,12 @@ fn main() -> ExitCode {
                     }
                 );
             }
-            ExitCode::SUCCESS
+            // A stopped run has said so in its warning (shown with --quiet too).
+            if s.stopped.is_some() {
+                ExitCode::from(EXIT_STOPPED)
+            } else {
+                ExitCode::SUCCESS
+            }
         }
         Err(e) => {
             eprintln!("lpmsph-solver: error: {e}");

@@ -621,10 +621,16 @@ pub fn run_fluid(
     let steps0 = fl.dyn_ref().steps();
     let eps = 1e-12 * case.exec.time_max;
     let gpu = matches!(fl, Backend::Gpu(_));
+    // Why the run stops early (a signal, --wall-max), once it does: at the
+    // first step's end after the request (super::stop).
+    let mut stopped: Option<String> = None;
     loop {
         let time = fl.dyn_ref().time();
         let finished = time >= case.exec.time_max - eps;
-        let output_due = time >= next_out - eps || finished;
+        if stopped.is_none() && !finished && fl.dyn_ref().steps() > steps0 {
+            stopped = opts.stop.due();
+        }
+        let output_due = time >= next_out - eps || finished || stopped.is_some();
         if output_due || outputs.gauge_due(time) {
             let view = fl.dyn_mut().view();
             outputs.gauges(&view, output_due)?;
@@ -656,11 +662,12 @@ pub fn run_fluid(
                 crate::io::restart::write(out, &restart)?;
             }
         }
-        if finished {
+        if finished || stopped.is_some() {
             break;
         }
         // The CPU checks the exclusions every step; the GPU runs on to the
-        // next output or gauge time and is checked there.
+        // next output or gauge time and is checked there (or after
+        // STOP_CHECK_STEPS steps, where a stop request is looked at).
         let target = if gpu {
             let g = outputs.next_gauge_time();
             next_out.min(case.exec.time_max).min(g) - eps
@@ -678,7 +685,7 @@ pub fn run_fluid(
                     .and_then(|_| b.step_with(&mut |dt| dt))
                     .map(|_| ())
             }
-            None => fl.dyn_mut().advance(target, if gpu { u64::MAX } else { 1 }).map(|_| ()),
+            None => fl.dyn_mut().advance(target, if gpu { STOP_CHECK_STEPS } else { 1 }).map(|_| ()),
         };
         let b = fl.dyn_mut();
         stepped.map_err(|e| {
@@ -716,7 +723,13 @@ pub fn run_fluid(
             .map(|r| crate::io::restart::summary_lines(r, steps0, wall, cpu_used))
             .unwrap_or_default()
     );
-    crate::io::write_atomic(&out.join("Run.summary"), text.as_bytes()).map_err(|e| format!("Run.summary: {e}"))?;
+    // Run.summary marks a complete run: a stopped one has none.
+    if stopped.is_none() {
+        crate::io::write_atomic(&out.join("Run.summary"), text.as_bytes()).map_err(|e| format!("Run.summary: {e}"))?;
+    }
+    if let Some(why) = &stopped {
+        super::stop::log_stop(why, fl.time, fl.steps, out, &outputs.last_good());
+    }
     log::info!("done: {} steps in {wall:.2} s", fl.steps);
     Ok(RunSummary {
         steps: fl.steps - steps0,
@@ -728,8 +741,14 @@ pub fn run_fluid(
         outputs: outputs.pvd.len() as u32,
         converged: None,
         residual: f64::NAN,
+        stopped,
     })
 }
+
+/// Most GPU fluid steps between two looks at a stop request (a few
+/// milliseconds of device time at the sizes here; the GPU syncs every
+/// LOG_CAP steps in any case).
+const STOP_CHECK_STEPS: u64 = 1024;
 
 /// The moving boundary groups of a fluid-only case (DualSPHysics
 /// `<motion>`): the wall particles of each moving group with their initial

@@ -7,5 +7,7 @@ pub mod coupling;
 pub mod fluid_run;
 pub mod outputs;
 pub mod run;
+pub mod stop;
 
 pub use run::{run_case, BackendChoice, RunOptions, RunSummary};
+pub use stop::{StopPolicy, EXIT_STOPPED};

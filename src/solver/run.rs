@@ -40,6 +40,9 @@ pub struct RunOptions {
     /// TimeMax to use instead of the case's \[s\] (to extend a run with
     /// `restart`, or to stop one early).
     pub time_max: Option<f64>,
+    /// What stops the run before TimeMax with a checkpoint (signals,
+    /// `--wall-max`; see [`super::stop`]).
+    pub stop: super::stop::StopPolicy,
 }
 
 /// `--backend`: where the stages run.
@@ -127,6 +130,9 @@ pub struct RunSummary {
     pub converged: Option<(u64, f64)>,
     /// Last relative residual measured (NaN without relaxation).
     pub residual: f64,
+    /// Why the run stopped before its TimeMax with a checkpoint (a signal,
+    /// `--wall-max`), if it did.
+    pub stopped: Option<String>,
 }
 
 impl RunSummary {
@@ -622,10 +628,20 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
     // its checkpoint: probes, reactions, the first half kick and the output
     // are done.
     let mut resumed = resume_solid.is_some();
+    // Why the run stops early (a signal, --wall-max), once it does.
+    let mut stopped: Option<String> = None;
     loop {
         let finished = t >= case.exec.time_max - eps || converged.is_some();
-        let output_due = step == 0 || t >= next_out - eps || finished;
         let skip = std::mem::take(&mut resumed);
+        let sync_due = fsi.as_ref().is_some_and(|c| c.due(step));
+        // A stop request is served by an output at the next point where the
+        // state is written exactly: a synchronisation of a coupled run, any
+        // step of a solid-only one (super::stop); after one step at least,
+        // so that every invocation makes progress.
+        if stopped.is_none() && !skip && !finished && step > step0 && (fsi.is_none() || sync_due) {
+            stopped = opts.stop.due();
+        }
+        let output_due = step == 0 || t >= next_out - eps || finished || stopped.is_some();
         let output_due = output_due && !skip;
         let probe_due = !skip && plan.has(Stage::Probes) && (probe_interval == 0.0 || t >= next_probe - eps);
         if probe_due {
@@ -648,7 +664,6 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
                 rw.write(t, &rows)?;
             }
         }
-        let sync_due = fsi.as_ref().is_some_and(|c| c.due(step));
         if !skip && (output_due || sync_due) {
             // Velocity at the integer time for the output or the fluid, then the second half kick.
             solid.integrate(&integrate_input(t, if step == 0 { 0.0 } else { 0.5 * dt }, 0.0));
@@ -757,7 +772,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
             };
             crate::io::restart::write(&opts.out_dir, &restart)?;
             log::debug!("Restart.bin written in {:.3} s", t_checkpoint.elapsed().as_secs_f64());
-            if finished {
+            if finished || stopped.is_some() {
                 break;
             }
         }
@@ -875,7 +890,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
     }
     let (total_failed, first_failure) = (failures.total, failures.first);
     let wall = start.elapsed().as_secs_f64();
-    if let (Some(r), None) = (&relax, converged) {
+    if let (Some(r), None, None) = (&relax, converged, &stopped) {
         if r.stop {
             log::warn!(
                 "dynamic relaxation did not converge by TimeMax = {:e} s: last residual {residual:.3e} (tolerance {:.1e})",
@@ -894,6 +909,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
         outputs: writer.outputs,
         converged,
         residual,
+        stopped: stopped.clone(),
     };
     let cpu_used = match (cpu_start, process_cpu_seconds()) {
         (Some(a), Some(b)) => Some(b - a),
@@ -931,7 +947,13 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
         Some(c) => text + &c.summary_lines(wall),
         None => text,
     };
-    crate::io::write_atomic(&opts.out_dir.join("Run.summary"), text.as_bytes()).map_err(|e| format!("Run.summary: {e}"))?;
+    // Run.summary marks a complete run: a stopped one has none.
+    if stopped.is_none() {
+        crate::io::write_atomic(&opts.out_dir.join("Run.summary"), text.as_bytes()).map_err(|e| format!("Run.summary: {e}"))?;
+    }
+    if let Some(why) = &stopped {
+        super::stop::log_stop(why, t, step, &opts.out_dir, &last(&writer));
+    }
     log::info!(
         "done: {} steps in {wall:.2} s ({:.3e} particle-bond updates/s)",
         step - step0,

@@ -65,6 +65,21 @@ struct Args {
     /// Restart.bin (`lpmsph-solver --restart`); the others run afresh.
     #[arg(long, conflicts_with = "replot")]
     resume: bool,
+    /// Wall-time budget of the whole study [s] (a batch job's limit less a
+    /// margin): each solver run gets what is left as its --wall-max. A run
+    /// that stops there (or on SIGTERM/SIGINT) keeps its checkpoint and ends
+    /// the study with exit status 75; --resume continues it.
+    #[arg(long, value_name = "SECONDS", conflicts_with = "replot", allow_negative_numbers = true)]
+    wall_max: Option<String>,
+}
+
+/// `--wall-max`: a finite number of seconds, zero or more.
+fn parse_wall_max(s: &Option<String>) -> Result<Option<f64>, String> {
+    match s.as_deref().map(|t| (t, t.trim().parse::<f64>())) {
+        None => Ok(None),
+        Some((_, Ok(x))) if x.is_finite() && x >= 0.0 => Ok(Some(x)),
+        Some((t, _)) => Err(format!("--wall-max {t}: expected a wall time in seconds (a finite number >= 0)")),
+    }
 }
 
 /// One run of the study.
@@ -103,6 +118,30 @@ fn run_tool(cmd: &mut Command, what: &str) -> Result<(), String> {
     }
     let err = String::from_utf8_lossy(&out.stderr);
     Err(err.lines().last().unwrap_or("failed without a message").trim().to_string())
+}
+
+/// How a solver run of the study ended, when it did not finish.
+enum SolveError {
+    /// It stopped early with a checkpoint (exit status
+    /// [`lpmsph::solver::EXIT_STOPPED`]: a signal or `--wall-max`).
+    Stopped(String),
+    /// It failed (the last line of its error output).
+    Failed(String),
+}
+
+/// Runs the solver; a stopped run is not a failed one.
+fn run_solver(cmd: &mut Command) -> Result<(), SolveError> {
+    let out = cmd.output().map_err(|e| SolveError::Failed(format!("lpmsph-solver: cannot start: {e}")))?;
+    if out.status.success() {
+        return Ok(());
+    }
+    let err = String::from_utf8_lossy(&out.stderr);
+    let last = err.lines().last().unwrap_or("failed without a message").trim().to_string();
+    if out.status.code() == Some(lpmsph::solver::EXIT_STOPPED.into()) {
+        Err(SolveError::Stopped(last))
+    } else {
+        Err(SolveError::Failed(last))
+    }
 }
 
 fn num(s: &[(String, String)], key: &str) -> f64 {
@@ -288,7 +327,7 @@ fn plot(path: &Path, title: &str, xlabel: &str, data: &[(String, Vec<(f64, f64)>
     root.present().map_err(|e| err(&e))
 }
 
-fn run(a: &Args) -> Result<bool, String> {
+fn run(a: &Args, stop: &lpmsph::solver::StopPolicy) -> Result<Ended, String> {
     for b in &a.backends {
         if b != "cpu" && b != "gpu" {
             return Err(format!("--backends: '{b}' is not a backend (expected cpu or gpu)"));
@@ -330,7 +369,10 @@ fn run(a: &Args) -> Result<bool, String> {
     let rows = if a.replot {
         read_rows(&out.join("study.csv"), &refs)?
     } else {
-        run_all(a, &case.name, &refs, &out)?
+        match run_all(a, &case.name, &refs, &out, stop)? {
+            (rows, None) => rows,
+            (_, Some(why)) => return Ok(Ended::Stopped(why)),
+        }
     };
     // Observed orders per reference, backend and precision.
     let (backends, precisions): (Vec<String>, Vec<String>) = if a.replot {
@@ -343,7 +385,7 @@ fn run(a: &Args) -> Result<bool, String> {
     } else {
         (a.backends.clone(), a.precisions.clone())
     };
-    finish_study(a, &case.name, &refs, &rows, &out, &backends, &precisions)
+    finish_study(a, &case.name, &refs, &rows, &out, &backends, &precisions).map(Ended::Done)
 }
 
 /// Rows of an earlier study.csv (for --replot).
@@ -414,12 +456,22 @@ fn run_key(a: &Args, dp: f64, backend: &str, precision: &str) -> Result<String, 
 }
 
 /// Runs every resolution, backend and precision.
-fn run_all(a: &Args, case_name: &str, refs: &[Reference], out: &Path) -> Result<Vec<Row>, String> {
+/// Runs and measures every resolution, backend and precision; the rows so
+/// far and why, when a run stopped early (the study stops with it).
+fn run_all(
+    a: &Args,
+    case_name: &str,
+    refs: &[Reference],
+    out: &Path,
+    stop: &lpmsph::solver::StopPolicy,
+) -> Result<(Vec<Row>, Option<String>), String> {
     std::fs::create_dir_all(out.join("runs")).map_err(|e| format!("{}: {e}", out.display()))?;
     for stale in ["study.summary", "study.csv", "orders.csv", "error_vs_dp.png", "error_vs_wall.png"] {
         let _ = std::fs::remove_file(out.join(stale));
     }
     let (gencase, solver) = (sibling("gencase")?, sibling("lpmsph-solver")?);
+    let study_start = std::time::Instant::now();
+    let wall_max = parse_wall_max(&a.wall_max)?;
     if refs.is_empty() {
         lpmsph::say!("{}: no <validation> references: the study reports cost only", a.case.display());
     }
@@ -462,21 +514,42 @@ fn run_all(a: &Args, case_name: &str, refs: &[Reference], out: &Path) -> Result<
                     if restart {
                         s.arg("--restart");
                     }
-                    run_tool(&mut s, "lpmsph-solver")
+                    if let Some(w) = wall_max {
+                        let left = (w - study_start.elapsed().as_secs_f64()).max(0.0);
+                        s.arg("--wall-max").arg(format!("{left:.3}"));
+                    }
+                    run_solver(&mut s)
                 };
                 let solved = if finished {
                     lpmsph::say!("{name}: finished by an earlier study with the same settings: measured again");
                     Ok(())
                 } else if restart {
                     lpmsph::say!("{name}: continuing from its Restart.bin");
-                    solve(true).or_else(|e| {
-                        lpmsph::say!("{name}: the restart failed ({e}): running it afresh");
-                        gen()?;
-                        solve(false)
-                    })
+                    match solve(true) {
+                        Err(SolveError::Failed(e)) => {
+                            lpmsph::say!("{name}: the restart failed ({e}): running it afresh");
+                            gen()?;
+                            solve(false)
+                        }
+                        r => r,
+                    }
                 } else {
                     solve(false)
                 };
+                // A run stopped by a signal or --wall-max (a batch job at its
+                // time limit) stops the study too, its checkpoint kept.
+                let solved = match solved {
+                    Err(SolveError::Stopped(e)) => {
+                        let why = format!("{name} stopped before its end ({e}); run the study again with --resume to continue it");
+                        return Ok((rows, Some(why)));
+                    }
+                    Err(SolveError::Failed(e)) => Err(e),
+                    Ok(()) => Ok(()),
+                };
+                if let Some(why) = stop.due() {
+                    let why = format!("stopped after {name} by {why}; run the study again with --resume to continue");
+                    return Ok((rows, Some(why)));
+                }
                 let mut row = Row {
                     dp,
                     backend: backend.clone(),
@@ -536,7 +609,7 @@ fn run_all(a: &Args, case_name: &str, refs: &[Reference], out: &Path) -> Result<
             }
         }
     }
-    Ok(rows)
+    Ok((rows, None))
 }
 
 /// Orders, plots and the summary of a study.
@@ -625,12 +698,31 @@ fn finish_study(
     Ok(failed == 0)
 }
 
+/// How a study ended.
+enum Ended {
+    /// Every run was measured; `false`: some failed.
+    Done(bool),
+    /// A run stopped early (a signal, `--wall-max`), and the study with it.
+    Stopped(String),
+}
+
 fn main() -> ExitCode {
-    match run(&Args::parse()) {
-        Ok(true) => ExitCode::SUCCESS,
-        Ok(false) => {
+    let args = Args::parse();
+    // SIGTERM and SIGINT reach the solver too (the same process group): the
+    // study waits for its checkpoint instead of dying first.
+    let stop = match lpmsph::solver::StopPolicy::with_signals(None) {
+        Ok(p) => p,
+        Err(e) => return lpmsph_postprocess::finish("lpmsph-study", Err(e)),
+    };
+    match run(&args, &stop) {
+        Ok(Ended::Done(true)) => ExitCode::SUCCESS,
+        Ok(Ended::Done(false)) => {
             eprintln!("lpmsph-study: error: some runs failed (see study.csv)");
             ExitCode::FAILURE
+        }
+        Ok(Ended::Stopped(why)) => {
+            eprintln!("lpmsph-study: {why}");
+            ExitCode::from(lpmsph::solver::EXIT_STOPPED)
         }
         Err(e) => lpmsph_postprocess::finish("lpmsph-study", Err(e)),
     }
