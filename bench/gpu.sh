@@ -10,7 +10,10 @@
 #   SIZES (default 10000,100000,1000000,4000000), FLUID_SIZES (10000,100000,1000000),
 #   SECONDS_PER (2), THREADS (all cores),
 #   CASE_A_DP (5e-5), CASE_D_DP (6.25e-5: 10^6 particles), SKIP_CASE_D=1 to leave it out,
-#   CASE_F_DP (1.25e-4), CASE_F_TMAX (2e-3), CASE_F_STEP (2 symplectic, 1 Verlet), SKIP_CASE_F=1.
+#   CASE_F_DP (1.25e-4), CASE_F_TMAX (2e-3), CASE_F_STEP (2 symplectic, 1 Verlet), SKIP_CASE_F=1,
+#   CASE_WALL_MAX (180: seconds each of the case D and F runs may take; a run
+#   that reaches it stops with a checkpoint and its rate is printed, so one
+#   call never runs past the device's per-call limit).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 bin=bench/bin
@@ -66,14 +69,23 @@ echo "== benchmark ladder (CPU $threads threads and GPU, same run): solid, then 
     --seconds "${SECONDS_PER:-2}" --fracture --bandwidth "${BANDWIDTH:-3.35e12}" \
     --fluid-sizes "${FLUID_SIZES:-10000,100000,1000000}"
 
+wall_max=${CASE_WALL_MAX:-180}
+report() { # run dir, stderr file: Run.summary, or where a --wall-max stop left the run
+    if [ -f "$1/Run.summary" ]; then
+        grep -E "^(backend|particles|steps|wall_s|bond_updates_per_s|fluid_side_particles|fluid_steps|fluid_particle_steps_per_s|failed_particles|first_fracture)" "$1/Run.summary"
+    else
+        grep -E "stopped by|error" "$2" || echo "no Run.summary and no stop line: see $2"
+        tail -1 "$1/Run.csv" | awk -F, '{print "last Run.csv row: t " $1 " s, step " $2 ", wall " $NF " s"}'
+    fi
+}
 if [ -z "${SKIP_CASE_D:-}" ]; then
     dp=${CASE_D_DP:-6.25e-5}
     echo "== case D at Dp = $dp m on the GPU (outputs every 5 us)"
     sed 's/key="TimeOut" value="[^"]*"/key="TimeOut" value="5e-6"/' xml_cases/D_crack_branching/CaseD_Def.xml > "$work/CaseD_fine.xml"
     cp xml_cases/D_crack_branching/reference.csv "$work/" 2>/dev/null || true
     "$bin/gencase" "$work/CaseD_fine.xml" "$work/caseDfine" --var dp="$dp" --quiet
-    /usr/bin/time -f "case D dp=$dp gpu: %e s wall" "$bin/lpmsph-solver" "$work/caseDfine" --backend gpu --quiet
-    grep -E "^(backend|particles|steps|wall_s|bond_updates_per_s|failed_particles|first_fracture)" "$work/caseDfine/Run.summary"
+    /usr/bin/time -f "case D dp=$dp gpu: %e s wall" "$bin/lpmsph-solver" "$work/caseDfine" --backend gpu --quiet --wall-max "$wall_max" 2> "$work/caseD.err"
+    cat "$work/caseD.err" | grep -v "stopped by"; report "$work/caseDfine" "$work/caseD.err"
 fi
 if [ -z "${SKIP_CASE_F:-}" ]; then
     # The coupled step (fluid + solid on the GPU): case F with its crack, short
@@ -83,8 +95,8 @@ if [ -z "${SKIP_CASE_F:-}" ]; then
     step=${CASE_F_STEP:-2}
     echo "== case F (cracked Rahimi plate) at Dp = $dp m, coupled, StepAlgorithm $step, on the GPU"
     "$bin/gencase" xml_cases/F_rahimi_plate/RahimiCrack_Def.xml "$work/caseF" --var dp="$dp" --var tmax="${CASE_F_TMAX:-2e-3}" --var step="$step" --quiet
-    /usr/bin/time -f "case F dp=$dp gpu: %e s wall" "$bin/lpmsph-solver" "$work/caseF" --backend gpu --quiet
-    grep -E "^(backend|particles|steps|wall_s|fluid_side_particles|fluid_steps|fluid_particle_steps_per_s|first_fracture)" "$work/caseF/Run.summary"
+    /usr/bin/time -f "case F dp=$dp gpu: %e s wall" "$bin/lpmsph-solver" "$work/caseF" --backend gpu --quiet --wall-max "$wall_max" 2> "$work/caseF.err"
+    cat "$work/caseF.err" | grep -v "stopped by"; report "$work/caseF" "$work/caseF.err"
 fi
 rm -rf "$work"
 echo "== done; log in $log"
