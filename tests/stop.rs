@@ -112,6 +112,14 @@ fn final_snapshot(dir: &Path) -> lpmsph::io::snapshot::Snapshot {
     lpmsph::io::snapshot::read(snaps.last().expect("snapshots written")).unwrap()
 }
 
+/// Runs the solver on the gencase directory `d` with its outputs in `out`.
+fn solve_into(d: &Path, out: &Path, common: &[&str], more: &[&str]) -> Output {
+    let mut v = vec!["--out", out.to_str().unwrap()];
+    v.extend_from_slice(common);
+    v.extend_from_slice(more);
+    solver(d, &v)
+}
+
 /// Starts the solver on `dir` in the background.
 fn spawn_solver(dir: &Path, extra: &[&str]) -> std::process::Child {
     Command::new(env!("CARGO_BIN_EXE_lpmsph-solver"))
@@ -181,12 +189,7 @@ fn wall_max_chains_a_fluid_run_through_segments_that_continue_it_bit_for_bit() {
     ok(&gencase("xml_cases/dam_break/DamBreak_Def.xml", &d, &[("dp", "0.005")]), "gencase");
     let (a, b) = (d.join("straight"), d.join("chained"));
     let common = ["--backend", "cpu", "--threads", "1", "--time-max", "0.08"];
-    let with = |out: &Path, more: &[&str]| {
-        let mut v = vec!["--out", out.to_str().unwrap()];
-        v.extend_from_slice(&common);
-        v.extend_from_slice(more);
-        solver(&d, &v)
-    };
+    let with = |out: &Path, more: &[&str]| solve_into(&d, out, &common, more);
     ok(&with(&a, &[]), "the straight run");
     let mut segments = 0;
     let mut o = with(&b, &["--wall-max", "0"]);
@@ -215,12 +218,7 @@ fn wall_max_stops_a_solid_run_after_one_step_and_the_restart_agrees_to_rounding(
     ok(&gencase("xml_cases/D_crack_branching/CaseD_Def.xml", &d, &[("dp", "1e-3")]), "gencase");
     let (a, b) = (d.join("straight"), d.join("stopped"));
     let common = ["--backend", "cpu", "--threads", "1", "--precision", "f64", "--time-max", "2e-5"];
-    let with = |out: &Path, more: &[&str]| {
-        let mut v = vec!["--out", out.to_str().unwrap()];
-        v.extend_from_slice(&common);
-        v.extend_from_slice(more);
-        solver(&d, &v)
-    };
+    let with = |out: &Path, more: &[&str]| solve_into(&d, out, &common, more);
     ok(&with(&a, &[]), "the straight run");
     let o = with(&b, &["--wall-max", "0"]);
     assert_stopped(&o, &b, "wall-time limit of 0 s (--wall-max)");
@@ -271,11 +269,7 @@ fn gpu_stops_coupled_and_fluid_runs_with_wall_max_and_the_restart_continues_them
         let d = scratch(name);
         ok(&gencase(case, &d, vars), "gencase");
         let (a, b) = (d.join("straight"), d.join("stopped"));
-        let with = |out: &Path, more: &[&str]| {
-            let mut v = vec!["--out", out.to_str().unwrap(), "--backend", "gpu", "--time-max", t_end];
-            v.extend_from_slice(more);
-            solver(&d, &v)
-        };
+        let with = |out: &Path, more: &[&str]| solve_into(&d, out, &["--backend", "gpu", "--time-max", t_end], more);
         ok(&with(&a, &[]), "the straight run");
         let o = with(&b, &["--wall-max", "0"]);
         assert_stopped(&o, &b, "wall-time limit of 0 s (--wall-max)");

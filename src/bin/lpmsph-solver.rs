@@ -50,22 +50,13 @@ struct Args {
     wall_max: Option<String>,
 }
 
-/// `--wall-max`: a finite number of seconds, zero or more.
-fn parse_wall_max(s: &Option<String>) -> Result<Option<f64>, String> {
-    match s.as_deref().map(|t| (t, t.trim().parse::<f64>())) {
-        None => Ok(None),
-        Some((_, Ok(x))) if x.is_finite() && x >= 0.0 => Ok(Some(x)),
-        Some((t, _)) => Err(format!("--wall-max {t}: expected a wall time in seconds (a finite number >= 0)")),
-    }
-}
-
 fn main() -> ExitCode {
     let args = Args::parse();
     let level = if args.quiet { "warn" } else { "info" };
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(level))
         .format_target(false)
         .init();
-    let stop = match parse_wall_max(&args.wall_max).and_then(StopPolicy::with_signals) {
+    let stop = match lpmsph::solver::stop::parse_wall_max(args.wall_max.as_deref()).and_then(StopPolicy::with_signals) {
         Ok(p) => p,
         Err(e) => {
             eprintln!("lpmsph-solver: error: {e}");

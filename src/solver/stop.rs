@@ -108,6 +108,16 @@ impl StopPolicy {
     }
 }
 
+/// Parses `--wall-max` (solver and study): a finite number of seconds, zero
+/// or more; the error is one line naming the option and the value.
+pub fn parse_wall_max(s: Option<&str>) -> Result<Option<f64>, String> {
+    match s.map(|t| (t, t.trim().parse::<f64>())) {
+        None => Ok(None),
+        Some((_, Ok(x))) if x.is_finite() && x >= 0.0 => Ok(Some(x)),
+        Some((t, _)) => Err(format!("--wall-max {t}: expected a wall time in seconds (a finite number >= 0)")),
+    }
+}
+
 /// The warning of a run that stopped early at time `t`, step `step`, with
 /// its checkpoint in `out` and its last snapshot `snapshot`.
 pub fn log_stop(why: &str, t: f64, step: u64, out: &std::path::Path, snapshot: &str) {
@@ -155,5 +165,16 @@ mod tests {
         assert_eq!(p.due().as_deref(), Some("stop requested"));
         let q = StopPolicy::new(Some(0.0));
         assert!(q.due().unwrap().contains("--wall-max"), "{:?}", q.due());
+    }
+
+    #[test]
+    fn wall_max_is_a_finite_time_of_zero_or_more() {
+        assert_eq!(parse_wall_max(None), Ok(None));
+        assert_eq!(parse_wall_max(Some("0")), Ok(Some(0.0)));
+        assert_eq!(parse_wall_max(Some(" 3600 ")), Ok(Some(3600.0)));
+        for bad in ["-1", "abc", "inf", "NaN", ""] {
+            let e = parse_wall_max(Some(bad)).unwrap_err();
+            assert!(e.starts_with(&format!("--wall-max {bad}:")), "{e}");
+        }
     }
 }

@@ -73,15 +73,6 @@ struct Args {
     wall_max: Option<String>,
 }
 
-/// `--wall-max`: a finite number of seconds, zero or more.
-fn parse_wall_max(s: &Option<String>) -> Result<Option<f64>, String> {
-    match s.as_deref().map(|t| (t, t.trim().parse::<f64>())) {
-        None => Ok(None),
-        Some((_, Ok(x))) if x.is_finite() && x >= 0.0 => Ok(Some(x)),
-        Some((t, _)) => Err(format!("--wall-max {t}: expected a wall time in seconds (a finite number >= 0)")),
-    }
-}
-
 /// One run of the study.
 struct Row {
     dp: f64,
@@ -471,7 +462,7 @@ fn run_all(
     }
     let (gencase, solver) = (sibling("gencase")?, sibling("lpmsph-solver")?);
     let study_start = std::time::Instant::now();
-    let wall_max = parse_wall_max(&a.wall_max)?;
+    let wall_max = lpmsph::solver::stop::parse_wall_max(a.wall_max.as_deref())?;
     if refs.is_empty() {
         lpmsph::say!("{}: no <validation> references: the study reports cost only", a.case.display());
     }
