@@ -314,7 +314,8 @@ impl<F: CoupledFluid> Coupling<F> {
     pub fn output(&mut self, wall_time: f64) -> Result<FluidLoop, String> {
         let view = self.fluid.view();
         self.outputs.gauges(&view, true)?;
-        self.outputs.snapshot(&view, wall_time)?;
+        // The solid's output line gives the progress.
+        self.outputs.snapshot(&view, wall_time, "")?;
         let (state, counters) = (FluidState::of_cpu(&view), (view.time, view.steps, view.last_dt));
         drop(view);
         Ok(FluidLoop {

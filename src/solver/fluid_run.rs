@@ -394,7 +394,8 @@ impl FluidOutputs {
 
     /// Writes a snapshot of the fluid and the wall particles and a row of
     /// `RunFluid.csv`.
-    pub fn snapshot(&mut self, fl: &CpuFluid, wall_time: f64) -> Result<(), String> {
+    /// `progress` ends its log line (see [`super::outputs::Progress`]).
+    pub fn snapshot(&mut self, fl: &CpuFluid, wall_time: f64, progress: &str) -> Result<(), String> {
         let err = |e: std::io::Error| format!("{}: {e}", self.out.display());
         let k = self.pvd.len();
         let name = format!("vtk/PartFluid_{k:04}.vtu");
@@ -439,7 +440,7 @@ impl FluidOutputs {
         )
         .map_err(err)?;
         log::info!(
-            "fluid output {k:4}: t = {:.6e} s, step {}, dt {:.3e} s, kinetic {:.4e} J/m, excluded {:?}",
+            "fluid output {k:4}: t = {:.6e} s, step {}, dt {:.3e} s, kinetic {:.4e} J/m, excluded {:?}{progress}",
             fl.time,
             fl.steps,
             fl.last_dt,
@@ -619,6 +620,7 @@ pub fn run_fluid(
     let mut next_out = resume_fluid.map(|r| r.0.next_out).unwrap_or(0.0);
     let wall0 = resume.map(|r| r.wall).unwrap_or(0.0);
     let steps0 = fl.dyn_ref().steps();
+    let progress = super::outputs::Progress::new(fl.dyn_ref().time(), case.exec.time_max);
     let eps = 1e-12 * case.exec.time_max;
     let gpu = matches!(fl, Backend::Gpu(_));
     // Why the run stops early (a signal, --wall-max), once it does: at the
@@ -635,7 +637,7 @@ pub fn run_fluid(
             let view = fl.dyn_mut().view();
             outputs.gauges(&view, output_due)?;
             if output_due {
-                outputs.snapshot(&view, wall0 + start.elapsed().as_secs_f64())?;
+                outputs.snapshot(&view, wall0 + start.elapsed().as_secs_f64(), &progress.line(time))?;
                 while next_out <= time + eps {
                     next_out += case.exec.time_out;
                 }

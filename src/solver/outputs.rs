@@ -12,6 +12,65 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+/// How far a run is and how long it has left, for the output log lines
+/// (as DualSPHysics prints at every part): the fraction of TimeMax
+/// simulated and the wall time left at this invocation's rate so far.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// When this invocation's time loop started.
+    start: std::time::Instant,
+    /// Simulated time then \[s\].
+    t0: f64,
+    /// TimeMax \[s\].
+    t_max: f64,
+}
+
+impl Progress {
+    /// Starts counting now, from simulated time `t0`, towards `t_max`.
+    pub fn new(t0: f64, t_max: f64) -> Self {
+        Self {
+            start: std::time::Instant::now(),
+            t0,
+            t_max,
+        }
+    }
+
+    /// `", 14.3 % done, about 7 h 48 min left"` at simulated time `t`
+    /// (without the estimate before the rate is known; `", done"` at the end).
+    pub fn line(&self, t: f64) -> String {
+        let done = if self.t_max > 0.0 { (t / self.t_max).clamp(0.0, 1.0) } else { 1.0 };
+        if done >= 1.0 - 1e-9 {
+            return ", done".to_string();
+        }
+        let spent = self.start.elapsed().as_secs_f64();
+        let left = if t > self.t0 && spent > 0.0 {
+            let s = (self.t_max - t) * spent / (t - self.t0);
+            format!(", about {} left", duration_words(s))
+        } else {
+            String::new()
+        };
+        format!(", {:.1} % done{left}", 100.0 * done)
+    }
+}
+
+/// A duration in the words of a log line: `42 s`, `12 min`, `7 h 48 min`, `3.2 days`.
+pub fn duration_words(s: f64) -> String {
+    if !s.is_finite() {
+        return "an unknown time".to_string();
+    }
+    let s = s.max(0.0);
+    if s < 90.0 {
+        format!("{s:.0} s")
+    } else if s < 3600.0 {
+        format!("{:.0} min", s / 60.0)
+    } else if s < 48.0 * 3600.0 {
+        let m = (s / 60.0).round() as u64;
+        format!("{} h {} min", m / 60, m % 60)
+    } else {
+        format!("{:.1} days", s / 86400.0)
+    }
+}
+
 /// Files that say a run finished or how it measured (`Run.summary`, written
 /// last by the solver; `Validation.csv`, by lpmsph-validate): every run
 /// deletes them from its output directory first, so that an earlier run's
@@ -357,5 +416,32 @@ impl FractureWriter {
             Some(f) => f.flush().map_err(|e| format!("Fracture.csv: {e}")),
             None => Ok(()),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn durations_read_as_words() {
+        assert_eq!(duration_words(42.4), "42 s");
+        assert_eq!(duration_words(720.0), "12 min");
+        assert_eq!(duration_words(7.0 * 3600.0 + 48.0 * 60.0), "7 h 48 min");
+        assert_eq!(duration_words(3.2 * 86400.0), "3.2 days");
+        assert_eq!(duration_words(f64::INFINITY), "an unknown time");
+    }
+
+    #[test]
+    fn progress_gives_the_fraction_and_the_time_left_at_the_rate_so_far() {
+        let p = Progress::new(0.01, 0.03);
+        assert_eq!(p.line(0.01), ", 33.3 % done");
+        assert_eq!(p.line(0.03), ", done");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        // 0.005 s simulated in >= 20 ms: 0.015 s left takes >= 60 ms.
+        let l = p.line(0.015);
+        assert!(l.starts_with(", 50.0 % done, about ") && l.ends_with(" s left"), "{l}");
+        let secs: f64 = l.trim_start_matches(", 50.0 % done, about ").trim_end_matches(" s left").parse().unwrap();
+        assert!(secs >= 0.0 && secs < 90.0, "{l}");
     }
 }

@@ -624,6 +624,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
         (wall0, cpu0) = (r.wall, r.cpu);
     }
     let step0 = step;
+    let progress = super::outputs::Progress::new(t, case.exec.time_max);
     // The first pass of a restarted run starts right after the output of
     // its checkpoint: probes, reactions, the first half kick and the output
     // are done.
@@ -711,7 +712,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
                 precision,
             )?;
             log::info!(
-                "output {:4}: t = {t:.6e} s, step {step}, kinetic {:.4e} J, strain {:.4e} J{}",
+                "output {:4}: t = {t:.6e} s, step {step}, kinetic {:.4e} J, strain {:.4e} J{}{}",
                 writer.outputs - 1,
                 energies.kinetic,
                 energies.strain,
@@ -719,7 +720,8 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
                     format!(", residual {residual:.3e}")
                 } else {
                     String::new()
-                }
+                },
+                progress.line(t)
             );
             while next_out <= t + eps {
                 next_out += case.exec.time_out;
