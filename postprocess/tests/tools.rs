@@ -858,6 +858,51 @@ fn study_wall_max_stops_with_its_run_and_resume_finishes_it() {
     assert!(out.join("study.summary").exists());
 }
 
+/// SIGTERM to the study alone (not its process group, as `kill PID` sends
+/// it): the study passes the stop on to the solver it is running, which
+/// stops with a checkpoint; the study ends with status 75 and `--resume`
+/// finishes the run.
+#[test]
+fn study_passes_a_sigterm_on_to_its_run_and_resume_finishes_it() {
+    main_bin("gencase");
+    let out = scratch("study_sigterm");
+    let case = workspace().join("xml_cases/fsi_momentum/Box_Def.xml");
+    let args = [
+        case.to_str().unwrap(),
+        "--dp",
+        "0.0025",
+        "--var",
+        "E=1e9",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let child = Command::new(tool("lpmsph-study"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let run_dir = out.join("runs/dp2.5e-3_cpu_f32");
+    let t0 = std::time::Instant::now();
+    while !run_dir.join("data/Part_0001.bin").exists() {
+        assert!(t0.elapsed().as_secs() < 300, "no output after 300 s");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let pid = child.id().to_string();
+    assert!(Command::new("kill").args(["-TERM", &pid]).status().unwrap().success());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(75), "exit status of a stopped study: {err}");
+    assert!(err.contains("stopped before its end") && err.contains("SIGUSR1") && err.contains("--resume"), "{err}");
+    assert!(!run_dir.join("Run.summary").exists() && run_dir.join("Restart.bin").exists());
+    assert!(!out.join("study.summary").exists());
+    let mut resumed = args.to_vec();
+    resumed.push("--resume");
+    let said = run_ok(&tool("lpmsph-study"), &resumed);
+    assert!(said.contains("continuing from its Restart.bin"), "{said}");
+    assert!(out.join("study.summary").exists());
+}
+
 #[test]
 fn study_resume_reuses_finished_runs_and_continues_stopped_ones() {
     main_bin("gencase");

@@ -91,6 +91,11 @@ impl StopPolicy {
         self.requested.store(true, Ordering::SeqCst);
     }
 
+    /// A signal (or [`StopPolicy::request`]) asked for a stop.
+    pub fn requested(&self) -> bool {
+        self.requested.load(Ordering::SeqCst)
+    }
+
     /// Why the run should stop now, if it should.
     pub fn due(&self) -> Option<String> {
         if self.requested.load(Ordering::SeqCst) {
@@ -106,6 +111,52 @@ impl StopPolicy {
             _ => None,
         }
     }
+}
+
+/// Runs `cmd` to its end and returns its output, as
+/// [`std::process::Command::output`] does, passing a stop that `policy` is
+/// asked for on to the child: SIGUSR1, which stops a solver with a
+/// checkpoint like SIGTERM but is not the second signal that would end it
+/// at once where the child had the same signal already (Ctrl-C reaches the
+/// whole process group). For programs that run the solver (lpmsph-study).
+pub fn output_passing_stops(cmd: &mut std::process::Command, policy: &StopPolicy) -> std::io::Result<std::process::Output> {
+    use std::io::Read;
+    use std::process::Stdio;
+    let mut child = cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn()?;
+    let drain = |r: Option<Box<dyn Read + Send>>| {
+        std::thread::spawn(move || {
+            let mut v = Vec::new();
+            if let Some(mut r) = r {
+                let _ = r.read_to_end(&mut v);
+            }
+            v
+        })
+    };
+    let out = drain(child.stdout.take().map(|r| Box::new(r) as Box<dyn Read + Send>));
+    let err = drain(child.stderr.take().map(|r| Box::new(r) as Box<dyn Read + Send>));
+    let mut passed = false;
+    let status = loop {
+        if let Some(s) = child.try_wait()? {
+            break s;
+        }
+        if policy.requested() && !passed {
+            passed = true;
+            #[cfg(unix)]
+            // SAFETY: kill(2) on the pid of a child not yet reaped (try_wait
+            // returned None), so the pid is still this child's.
+            unsafe {
+                libc::kill(child.id() as libc::pid_t, libc::SIGUSR1);
+            }
+            #[cfg(not(unix))]
+            let _ = child.kill();
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    Ok(std::process::Output {
+        status,
+        stdout: out.join().unwrap_or_default(),
+        stderr: err.join().unwrap_or_default(),
+    })
 }
 
 /// Parses `--wall-max` (solver and study): a finite number of seconds, zero

@@ -120,9 +120,12 @@ enum SolveError {
     Failed(String),
 }
 
-/// Runs the solver; a stopped run is not a failed one.
-fn run_solver(cmd: &mut Command) -> Result<(), SolveError> {
-    let out = cmd.output().map_err(|e| SolveError::Failed(format!("lpmsph-solver: cannot start: {e}")))?;
+/// Runs the solver, passing a stop of the study on to it; a stopped run is
+/// not a failed one.
+fn run_solver(cmd: &mut Command, stop: &lpmsph::solver::StopPolicy) -> Result<(), SolveError> {
+    // A signal to the study alone (kill PID) reaches the solver too.
+    let out = lpmsph::solver::stop::output_passing_stops(cmd, stop)
+        .map_err(|e| SolveError::Failed(format!("lpmsph-solver: cannot start: {e}")))?;
     if out.status.success() {
         return Ok(());
     }
@@ -509,7 +512,7 @@ fn run_all(
                         let left = (w - study_start.elapsed().as_secs_f64()).max(0.0);
                         s.arg("--wall-max").arg(format!("{left:.3}"));
                     }
-                    run_solver(&mut s)
+                    run_solver(&mut s, stop)
                 };
                 let solved = if finished {
                     lpmsph::say!("{name}: finished by an earlier study with the same settings: measured again");
