@@ -12,14 +12,14 @@ use std::path::Path;
 use std::process::Output;
 
 /// The output files directly in `dir`, sorted (the run's own; not the
-/// wall-time-bearing `Run.summary` and `Restart.bin`).
+/// wall-time-bearing `Run.summary`, `Restart.bin` and `Run.log`).
 fn outputs_in(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
         .flatten()
         .filter(|e| e.path().is_file())
         .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| !["Run.summary", "Restart.bin"].contains(&n.as_str()) && !n.ends_with(".tmp"))
+        .filter(|n| !["Run.summary", "Restart.bin", "Run.log"].contains(&n.as_str()) && !n.ends_with(".tmp"))
         .collect();
     names.sort();
     names

@@ -207,6 +207,14 @@ fn wall_max_chains_a_fluid_run_through_segments_that_continue_it_bit_for_bit() {
     let fluid_vtu = |dir: &Path| std::fs::read(last_file(&dir.join("vtk"), "PartFluid_", ".vtu")).unwrap();
     assert!(fluid_vtu(&a) == fluid_vtu(&b), "final fluid snapshots differ");
     assert_eq!(summary_value(&a, "steps"), summary_value(&b, "steps"));
+    // Run.log holds every segment's log at info level (the runs are
+    // --quiet): each stop's warning, each restart's separator, the end once.
+    let log = std::fs::read_to_string(b.join("Run.log")).unwrap();
+    let count = |s: &str| log.lines().filter(|l| l.contains(s)).count();
+    assert_eq!(count("stopped by wall-time limit"), segments, "{log}");
+    assert_eq!(count("---- lpmsph-solver --restart: the run goes on ----"), segments);
+    assert_eq!(count("] done: "), 1);
+    assert!(count("fluid output") > segments, "info lines in the file whatever --quiet lets through");
 }
 
 #[test]

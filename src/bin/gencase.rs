@@ -63,6 +63,7 @@ fn run(args: &Args) -> Result<(), String> {
     // Stale outputs of an earlier run would look like results of this one.
     for stale in [
         "Run.summary",
+        "Run.log",
         "Run.csv",
         "Part.pvd",
         "SIF.csv",

@@ -53,9 +53,19 @@ struct Args {
 fn main() -> ExitCode {
     let args = Args::parse();
     let level = if args.quiet { "warn" } else { "info" };
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(level))
+    let stderr_log = env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(level))
         .format_target(false)
-        .init();
+        .build();
+    // The log also goes to OUT/Run.log (a new --out of a gencase directory
+    // is made here so that the log starts with the run).
+    let out_dir = args.out.clone().unwrap_or_else(|| args.casedir.clone());
+    if !out_dir.exists() && args.casedir.join("particles.lpm").is_file() {
+        let _ = std::fs::create_dir_all(&out_dir);
+    }
+    if let Err(e) = lpmsph::io::run_log::RunLog::install(stderr_log, &out_dir, args.restart, &["lpmsph", "lpmsph_solver"]) {
+        eprintln!("lpmsph-solver: error: cannot start the log: {e}");
+        return ExitCode::FAILURE;
+    }
     let stop = match lpmsph::solver::stop::parse_wall_max(args.wall_max.as_deref()).and_then(StopPolicy::with_signals) {
         Ok(p) => p,
         Err(e) => {
@@ -64,7 +74,7 @@ fn main() -> ExitCode {
         }
     };
     let opts = RunOptions {
-        out_dir: args.out.clone().unwrap_or_else(|| args.casedir.clone()),
+        out_dir,
         case_dir: args.casedir,
         precision: Precision::parse(&args.precision).expect("clap checked the value"),
         threads: args.threads,

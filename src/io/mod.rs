@@ -5,6 +5,7 @@
 pub mod binary;
 pub mod particle_file;
 pub mod restart;
+pub mod run_log;
 pub mod snapshot;
 pub mod vtk;
 

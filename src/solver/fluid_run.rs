@@ -725,14 +725,14 @@ pub fn run_fluid(
             .map(|r| crate::io::restart::summary_lines(r, steps0, wall, cpu_used))
             .unwrap_or_default()
     );
-    // Run.summary marks a complete run: a stopped one has none.
-    if stopped.is_none() {
-        crate::io::write_atomic(&out.join("Run.summary"), text.as_bytes()).map_err(|e| format!("Run.summary: {e}"))?;
+    // Run.summary marks a complete run: a stopped one has none, and says so.
+    match &stopped {
+        None => {
+            crate::io::write_atomic(&out.join("Run.summary"), text.as_bytes()).map_err(|e| format!("Run.summary: {e}"))?;
+            log::info!("done: {} steps in {wall:.2} s", fl.steps);
+        }
+        Some(why) => super::stop::log_stop(why, fl.time, fl.steps, out, &outputs.last_good()),
     }
-    if let Some(why) = &stopped {
-        super::stop::log_stop(why, fl.time, fl.steps, out, &outputs.last_good());
-    }
-    log::info!("done: {} steps in {wall:.2} s", fl.steps);
     Ok(RunSummary {
         steps: fl.steps - steps0,
         time: fl.time,

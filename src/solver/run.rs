@@ -949,18 +949,18 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
         Some(c) => text + &c.summary_lines(wall),
         None => text,
     };
-    // Run.summary marks a complete run: a stopped one has none.
-    if stopped.is_none() {
-        crate::io::write_atomic(&opts.out_dir.join("Run.summary"), text.as_bytes()).map_err(|e| format!("Run.summary: {e}"))?;
+    // Run.summary marks a complete run: a stopped one has none, and says so.
+    match &stopped {
+        None => {
+            crate::io::write_atomic(&opts.out_dir.join("Run.summary"), text.as_bytes()).map_err(|e| format!("Run.summary: {e}"))?;
+            log::info!(
+                "done: {} steps in {wall:.2} s ({:.3e} particle-bond updates/s)",
+                step - step0,
+                summary.bond_updates_per_s()
+            );
+        }
+        Some(why) => super::stop::log_stop(why, t, step, &opts.out_dir, &last(&writer)),
     }
-    if let Some(why) = &stopped {
-        super::stop::log_stop(why, t, step, &opts.out_dir, &last(&writer));
-    }
-    log::info!(
-        "done: {} steps in {wall:.2} s ({:.3e} particle-bond updates/s)",
-        step - step0,
-        summary.bond_updates_per_s()
-    );
     Ok(summary)
 }
 
