@@ -5,6 +5,9 @@
 //! after such a stop gives the uninterrupted run's numbers bit for bit (its
 //! outputs have the stop's own snapshot and CSV rows besides); a solid run
 //! takes the kick of its last step in two halves and agrees to rounding.
+//! Checkpoints between outputs (`--checkpoint-every`) leave a coupled or
+//! fluid run unchanged bit for bit, and a run killed without warning goes
+//! on from the last of them.
 
 mod common;
 use common::*;
@@ -31,7 +34,10 @@ fn assert_stopped(o: &Output, dir: &Path, why: &str) {
     assert_eq!(o.status.code(), Some(STOPPED), "exit status of a stopped run: {err}");
     let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
     assert_eq!(lines.len(), 1, "one line on stderr: {err}");
-    assert!(lines[0].contains(why) && lines[0].contains("--restart") && lines[0].contains("Restart.bin"), "{err}");
+    assert!(
+        lines[0].contains(why) && lines[0].contains("--restart") && lines[0].contains("Restart.bin"),
+        "{err}"
+    );
     assert!(!dir.join("Run.summary").exists(), "a stopped run must not look complete");
     assert!(dir.join("Restart.bin").exists());
 }
@@ -76,8 +82,17 @@ fn assert_rows_kept(a: &Path, b: &Path, extra: usize) -> usize {
                 more.push(l.clone());
             }
         }
-        assert_eq!(i, ra.len(), "{n}: row {i} of the straight run ({:?}) is missing after the stop", ra.get(i));
-        assert!(more.len() <= extra, "{n}: {} rows more than the straight run, at most {extra} expected: {more:?}", more.len());
+        assert_eq!(
+            i,
+            ra.len(),
+            "{n}: row {i} of the straight run ({:?}) is missing after the stop",
+            ra.get(i)
+        );
+        assert!(
+            more.len() <= extra,
+            "{n}: {} rows more than the straight run, at most {extra} expected: {more:?}",
+            more.len()
+        );
         compared += 1;
     }
     compared
@@ -139,15 +154,30 @@ fn sigterm_stops_a_coupled_run_at_a_synchronisation_and_the_restart_continues_it
     // show. 0.05 s, outputs every 5 ms: SIGTERM once the first output
     // after the start is written.
     let d = scratch("stop_sigterm_fsi");
-    ok(&gencase("xml_cases/fsi_momentum/Box_Def.xml", &d, &[("E", "1e9"), ("dp", "0.0025")]), "gencase");
+    ok(
+        &gencase("xml_cases/fsi_momentum/Box_Def.xml", &d, &[("E", "1e9"), ("dp", "0.0025")]),
+        "gencase",
+    );
     let (a, b) = (d.join("straight"), d.join("stopped"));
     let args = |out: &Path| -> Vec<String> {
-        ["--out", out.to_str().unwrap(), "--backend", "cpu", "--threads", "1", "--time-max", "0.05"]
-            .map(String::from)
-            .to_vec()
+        [
+            "--out",
+            out.to_str().unwrap(),
+            "--backend",
+            "cpu",
+            "--threads",
+            "1",
+            "--time-max",
+            "0.05",
+        ]
+        .map(String::from)
+        .to_vec()
     };
     let a_args = args(&a);
-    ok(&solver(&d, &a_args.iter().map(String::as_str).collect::<Vec<_>>()), "the straight run");
+    ok(
+        &solver(&d, &a_args.iter().map(String::as_str).collect::<Vec<_>>()),
+        "the straight run",
+    );
 
     let b_args = args(&b);
     let b_refs: Vec<&str> = b_args.iter().map(String::as_str).collect();
@@ -169,7 +199,10 @@ fn sigterm_stops_a_coupled_run_at_a_synchronisation_and_the_restart_continues_it
     // fluid's clocks agree there.
     let fluid_rows = csv(&b.join("RunFluid.csv"));
     let last_fluid = fluid_rows.last().unwrap()[0];
-    assert!((last_fluid - t_stop).abs() < 1e-9 * 0.05, "fluid at {last_fluid}, solid at {t_stop}");
+    assert!(
+        (last_fluid - t_stop).abs() < 1e-9 * 0.05,
+        "fluid at {last_fluid}, solid at {t_stop}"
+    );
 
     let mut r_refs = b_refs.clone();
     r_refs.push("--restart");
@@ -214,7 +247,10 @@ fn wall_max_chains_a_fluid_run_through_segments_that_continue_it_bit_for_bit() {
     assert_eq!(count("stopped by wall-time limit"), segments, "{log}");
     assert_eq!(count("---- lpmsph-solver --restart: the run goes on ----"), segments);
     assert_eq!(count("] done: "), 1);
-    assert!(count("fluid output") > segments, "info lines in the file whatever --quiet lets through");
+    assert!(
+        count("fluid output") > segments,
+        "info lines in the file whatever --quiet lets through"
+    );
 }
 
 #[test]
@@ -223,7 +259,10 @@ fn wall_max_stops_a_solid_run_after_one_step_and_the_restart_agrees_to_rounding(
     // (--wall-max 0) and continued; f64, so that the rounding of the split
     // kick stays far below what is compared.
     let d = scratch("stop_wall_max_solid");
-    ok(&gencase("xml_cases/D_crack_branching/CaseD_Def.xml", &d, &[("dp", "1e-3")]), "gencase");
+    ok(
+        &gencase("xml_cases/D_crack_branching/CaseD_Def.xml", &d, &[("dp", "1e-3")]),
+        "gencase",
+    );
     let (a, b) = (d.join("straight"), d.join("stopped"));
     let common = ["--backend", "cpu", "--threads", "1", "--precision", "f64", "--time-max", "2e-5"];
     let with = |out: &Path, more: &[&str]| solve_into(&d, out, &common, more);
@@ -247,16 +286,18 @@ fn wall_max_stops_a_solid_run_after_one_step_and_the_restart_agrees_to_rounding(
 }
 
 #[test]
-fn wall_max_refuses_what_is_not_a_time() {
+fn wall_max_and_checkpoint_every_refuse_what_is_not_a_time() {
     let d = scratch("stop_bad_wall_max");
     ok(&gencase("xml_cases/dam_break/DamBreak_Def.xml", &d, &[("dp", "0.01")]), "gencase");
-    for bad in ["-1", "abc", "inf", "nan"] {
-        let o = solver(&d, &[&format!("--wall-max={bad}")]);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert!(!o.status.success() && o.status.code() != Some(STOPPED), "--wall-max {bad}: {err}");
-        assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
-        assert!(err.contains(&format!("--wall-max {bad}: expected a wall time in seconds")), "{err}");
-        assert!(!d.join("Run.summary").exists());
+    for opt in ["--wall-max", "--checkpoint-every"] {
+        for bad in ["-1", "abc", "inf", "nan"] {
+            let o = solver(&d, &[&format!("{opt}={bad}")]);
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert!(!o.status.success() && o.status.code() != Some(STOPPED), "{opt} {bad}: {err}");
+            assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+            assert!(err.contains(&format!("{opt} {bad}: expected a wall time in seconds")), "{err}");
+            assert!(!d.join("Run.summary").exists());
+        }
     }
 }
 
@@ -272,7 +313,12 @@ fn gpu_stops_coupled_and_fluid_runs_with_wall_max_and_the_restart_continues_them
             &[("dp", "0.002"), ("tout", "0.0005")][..],
             "0.002",
         ),
-        ("xml_cases/dam_break/DamBreak_Def.xml", "stop_gpu_fluid", &[("dp", "0.005")][..], "0.06"),
+        (
+            "xml_cases/dam_break/DamBreak_Def.xml",
+            "stop_gpu_fluid",
+            &[("dp", "0.005")][..],
+            "0.06",
+        ),
     ] {
         let d = scratch(name);
         ok(&gencase(case, &d, vars), "gencase");
@@ -293,4 +339,69 @@ fn gpu_stops_coupled_and_fluid_runs_with_wall_max_and_the_restart_continues_them
         }
         assert!(assert_rows_kept(&a, &b, 1) >= 2);
     }
+}
+
+/// The `Restart.bin` time of `dir`, read while the run may be rewriting it
+/// (the rename is atomic), or `None` before the first.
+fn checkpoint_time(dir: &Path) -> Option<f64> {
+    lpmsph::io::restart::read(dir).ok().map(|r| r.time)
+}
+
+#[test]
+fn checkpoints_between_outputs_change_nothing_and_a_sigkill_loses_only_what_follows_the_last() {
+    // The momentum box of the SIGTERM test: a checkpoint at every
+    // synchronisation (--checkpoint-every 0) gives the outputs of the run
+    // without them, row for row and snapshot for snapshot; killed without
+    // warning between two outputs, the run goes on from its last checkpoint
+    // (not its last output) to the same outputs again.
+    let d = scratch("stop_checkpoint_every");
+    ok(&gencase("xml_cases/fsi_momentum/Box_Def.xml", &d, &[("E", "1e9"), ("dp", "0.0025")]), "gencase");
+    let common = ["--backend", "cpu", "--threads", "1", "--time-max", "0.05"];
+    let (a, b, c) = (d.join("straight"), d.join("checkpointed"), d.join("killed"));
+    ok(&solve_into(&d, &a, &common, &[]), "the straight run");
+    ok(&solve_into(&d, &b, &common, &["--checkpoint-every", "0"]), "the checkpointed run");
+    assert_eq!(assert_rows_kept(&a, &b, 0), assert_rows_kept(&b, &a, 0), "the same CSV files");
+    same_final_solid(&a, &b);
+    assert_eq!(lpmsph::io::snapshot::list(&a).len(), lpmsph::io::snapshot::list(&b).len(), "no extra snapshot");
+
+    let mut args: Vec<&str> = vec!["--out", c.to_str().unwrap()];
+    args.extend_from_slice(&common);
+    args.extend_from_slice(&["--checkpoint-every", "0"]);
+    let mut child = spawn_solver(&d, &args);
+    let t0 = Instant::now();
+    // Between the outputs at 5 and 10 ms.
+    while !checkpoint_time(&c).is_some_and(|t| t > 0.007) {
+        assert!(t0.elapsed() < Duration::from_secs(300), "no checkpoint past 7 ms after 300 s");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    let _ = child.wait();
+    let t_kill = checkpoint_time(&c).unwrap();
+    assert!(t_kill < 0.05, "killed at the end");
+    let mut more = vec!["--restart"];
+    more.extend_from_slice(&["--checkpoint-every", "0"]);
+    let o = solve_into(&d, &c, &common, &more);
+    ok(&o, "the restart");
+    let log = std::fs::read_to_string(c.join("Run.log")).unwrap();
+    let from = log.lines().find(|l| l.contains("restart: continuing")).expect("the restart's line");
+    assert!(!from.contains("from t = 5.") && !from.contains("from t = 1.0"), "went on from an output, not a checkpoint: {from}");
+    assert_eq!(assert_rows_kept(&a, &c, 0), assert_rows_kept(&c, &a, 0), "the same CSV files");
+    same_final_solid(&a, &c);
+    let fluid_vtu = |dir: &Path| std::fs::read(last_file(&dir.join("vtk"), "PartFluid_", ".vtu")).unwrap();
+    assert!(fluid_vtu(&a) == fluid_vtu(&c), "final fluid snapshots differ");
+}
+
+#[test]
+fn checkpoints_between_outputs_leave_a_fluid_run_unchanged() {
+    let d = scratch("stop_checkpoint_every_fluid");
+    ok(&gencase("xml_cases/dam_break/DamBreak_Def.xml", &d, &[("dp", "0.005")]), "gencase");
+    let common = ["--backend", "cpu", "--threads", "1", "--time-max", "0.08"];
+    let (a, b) = (d.join("straight"), d.join("checkpointed"));
+    ok(&solve_into(&d, &a, &common, &[]), "the straight run");
+    ok(&solve_into(&d, &b, &common, &["--checkpoint-every", "0"]), "the checkpointed run");
+    assert_eq!(assert_rows_kept(&a, &b, 0), assert_rows_kept(&b, &a, 0));
+    let fluid_vtu = |dir: &Path| std::fs::read(last_file(&dir.join("vtk"), "PartFluid_", ".vtu")).unwrap();
+    assert!(fluid_vtu(&a) == fluid_vtu(&b), "final fluid snapshots differ");
+    // The last checkpoint is the last output's (the end).
+    assert_eq!(checkpoint_time(&b), checkpoint_time(&a));
 }

@@ -845,7 +845,10 @@ fn study_wall_max_stops_with_its_run_and_resume_finishes_it() {
     let o = run(&tool("lpmsph-study"), &budget);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(75), "exit status of a stopped study: {err}");
-    assert!(err.contains("dp2e-3_cpu_f32 stopped before its end") && err.contains("--resume"), "{err}");
+    assert!(
+        err.contains("dp2e-3_cpu_f32 stopped before its end") && err.contains("--resume"),
+        "{err}"
+    );
     assert!(!out.join("study.summary").exists(), "a stopped study must not look complete");
     let run_dir = out.join("runs/dp2e-3_cpu_f32");
     assert!(!run_dir.join("Run.summary").exists() && run_dir.join("Restart.bin").exists());
@@ -893,7 +896,10 @@ fn study_passes_a_sigterm_on_to_its_run_and_resume_finishes_it() {
     let o = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(75), "exit status of a stopped study: {err}");
-    assert!(err.contains("stopped before its end") && err.contains("SIGUSR1") && err.contains("--resume"), "{err}");
+    assert!(
+        err.contains("stopped before its end") && err.contains("SIGUSR1") && err.contains("--resume"),
+        "{err}"
+    );
     assert!(!run_dir.join("Run.summary").exists() && run_dir.join("Restart.bin").exists());
     assert!(!out.join("study.summary").exists());
     let mut resumed = args.to_vec();

@@ -48,6 +48,13 @@ struct Args {
     /// second SIGTERM or SIGINT ends it at once.
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     wall_max: Option<String>,
+    /// Also write Restart.bin every this many seconds of wall time, between
+    /// outputs (alone: no snapshot, no CSV row), so that a run killed
+    /// without warning (SIGKILL, a node that goes down) loses at most that
+    /// much work. A coupled or fluid run with such checkpoints is the run
+    /// without them, bit for bit.
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    checkpoint_every: Option<String>,
 }
 
 fn main() -> ExitCode {
@@ -66,7 +73,12 @@ fn main() -> ExitCode {
         eprintln!("lpmsph-solver: error: cannot start the log: {e}");
         return ExitCode::FAILURE;
     }
-    let stop = match lpmsph::solver::stop::parse_wall_max(args.wall_max.as_deref()).and_then(StopPolicy::with_signals) {
+    use lpmsph::solver::stop::parse_seconds;
+    let parsed = parse_seconds("--checkpoint-every", args.checkpoint_every.as_deref()).and_then(|every| {
+        let stop = parse_seconds("--wall-max", args.wall_max.as_deref()).and_then(StopPolicy::with_signals)?;
+        Ok((stop, every))
+    });
+    let (stop, checkpoint_every) = match parsed {
         Ok(p) => p,
         Err(e) => {
             eprintln!("lpmsph-solver: error: {e}");
@@ -83,6 +95,7 @@ fn main() -> ExitCode {
         restart: args.restart,
         time_max: args.time_max,
         stop,
+        checkpoint_every,
     };
     match run_case(&opts) {
         Ok(s) => {

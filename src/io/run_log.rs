@@ -46,19 +46,28 @@ impl RunLog {
             match opened {
                 Ok(mut f) => {
                     if append {
-                        let _ = writeln!(f, "{} ---- lpmsph-solver --restart: the run goes on ----", timestamp(SystemTime::now()));
+                        let _ = writeln!(
+                            f,
+                            "{} ---- lpmsph-solver --restart: the run goes on ----",
+                            timestamp(SystemTime::now())
+                        );
                     }
                     Some(f)
                 }
                 Err(e) => {
-                    eprintln!("lpmsph-solver: warning: {}: cannot write the log ({e}); it goes to stderr only", path.display());
+                    eprintln!(
+                        "lpmsph-solver: warning: {}: cannot write the log ({e}); it goes to stderr only",
+                        path.display()
+                    );
                     None
                 }
             }
         } else {
             None
         };
-        let max = stderr.filter().max(if file.is_some() { LevelFilter::Info } else { LevelFilter::Off });
+        let max = stderr
+            .filter()
+            .max(if file.is_some() { LevelFilter::Info } else { LevelFilter::Off });
         let logger = Self {
             stderr,
             file: Mutex::new(file),
@@ -70,7 +79,10 @@ impl RunLog {
     }
 
     fn to_file(&self, m: &Metadata) -> bool {
-        let own = self.own.iter().any(|c| m.target() == *c || m.target().starts_with(&format!("{c}::")));
+        let own = self
+            .own
+            .iter()
+            .any(|c| m.target() == *c || m.target().starts_with(&format!("{c}::")));
         m.level() <= if own { Level::Info } else { Level::Warn }
     }
 }

@@ -318,7 +318,21 @@ impl<F: CoupledFluid> Coupling<F> {
         self.outputs.snapshot(&view, wall_time, "")?;
         let (state, counters) = (FluidState::of_cpu(&view), (view.time, view.steps, view.last_dt));
         drop(view);
-        Ok(FluidLoop {
+        Ok(self.loop_state(state, counters))
+    }
+
+    /// The fluid's part of a restart file, with nothing written (a
+    /// checkpoint between outputs, at a synchronisation).
+    pub fn checkpoint(&mut self) -> FluidLoop {
+        let view = self.fluid.view();
+        let (state, counters) = (FluidState::of_cpu(&view), (view.time, view.steps, view.last_dt));
+        drop(view);
+        self.loop_state(state, counters)
+    }
+
+    /// The fluid's loop around the particle state `state` and its counters.
+    fn loop_state(&self, state: FluidState, counters: (f64, u64, f64)) -> FluidLoop {
+        FluidLoop {
             state,
             counters,
             next_out: 0.0,
@@ -327,7 +341,7 @@ impl<F: CoupledFluid> Coupling<F> {
             coupling: [self.next_sync, self.syncs, self.max_substeps],
             next_row: self.next_row,
             forces: self.forces.clone(),
-        })
+        }
     }
 
     /// Flushes the fluid's CSV files.

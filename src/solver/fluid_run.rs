@@ -626,6 +626,8 @@ pub fn run_fluid(
     // Why the run stops early (a signal, --wall-max), once it does: at the
     // first step's end after the request (super::stop).
     let mut stopped: Option<String> = None;
+    // When Restart.bin was last written (--checkpoint-every).
+    let mut last_checkpoint = Instant::now();
     loop {
         let time = fl.dyn_ref().time();
         let finished = time >= case.exec.time_max - eps;
@@ -633,14 +635,23 @@ pub fn run_fluid(
             stopped = opts.stop.due();
         }
         let output_due = time >= next_out - eps || finished || stopped.is_some();
-        if output_due || outputs.gauge_due(time) {
+        // A checkpoint between outputs (--checkpoint-every): Restart.bin
+        // alone, no snapshot and no rows.
+        let checkpoint_due = !output_due
+            && fl.dyn_ref().steps() > steps0
+            && opts.checkpoint_every.is_some_and(|s| last_checkpoint.elapsed().as_secs_f64() >= s);
+        if output_due || checkpoint_due || outputs.gauge_due(time) {
             let view = fl.dyn_mut().view();
-            outputs.gauges(&view, output_due)?;
+            if output_due || outputs.gauge_due(time) {
+                outputs.gauges(&view, output_due)?;
+            }
             if output_due {
                 outputs.snapshot(&view, wall0 + start.elapsed().as_secs_f64(), &progress.line(time))?;
                 while next_out <= time + eps {
                     next_out += case.exec.time_out;
                 }
+            }
+            if output_due || checkpoint_due {
                 // The restart file of this output, from the same read of the state.
                 let (state, counters) = (FluidState::of_cpu(&view), (view.time, view.steps, view.last_dt));
                 drop(view);
@@ -662,6 +673,7 @@ pub fn run_fluid(
                     ..Default::default()
                 };
                 crate::io::restart::write(out, &restart)?;
+                last_checkpoint = Instant::now();
             }
         }
         if finished || stopped.is_some() {

@@ -441,7 +441,11 @@ mod tests {
         // 0.005 s simulated in >= 20 ms: 0.015 s left takes >= 60 ms.
         let l = p.line(0.015);
         assert!(l.starts_with(", 50.0 % done, about ") && l.ends_with(" s left"), "{l}");
-        let secs: f64 = l.trim_start_matches(", 50.0 % done, about ").trim_end_matches(" s left").parse().unwrap();
+        let secs: f64 = l
+            .trim_start_matches(", 50.0 % done, about ")
+            .trim_end_matches(" s left")
+            .parse()
+            .unwrap();
         assert!(secs >= 0.0 && secs < 90.0, "{l}");
     }
 }

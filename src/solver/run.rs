@@ -43,6 +43,10 @@ pub struct RunOptions {
     /// What stops the run before TimeMax with a checkpoint (signals,
     /// `--wall-max`; see [`super::stop`]).
     pub stop: super::stop::StopPolicy,
+    /// Also write `Restart.bin` (alone: no snapshot, no CSV row) once this
+    /// many seconds of wall time have passed since the last one, at the
+    /// next point where a stop could be served (`--checkpoint-every`).
+    pub checkpoint_every: Option<f64>,
 }
 
 /// `--backend`: where the stages run.
@@ -631,6 +635,8 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
     let mut resumed = resume_solid.is_some();
     // Why the run stops early (a signal, --wall-max), once it does.
     let mut stopped: Option<String> = None;
+    // When Restart.bin was last written (--checkpoint-every).
+    let mut last_checkpoint = Instant::now();
     loop {
         let finished = t >= case.exec.time_max - eps || converged.is_some();
         let skip = std::mem::take(&mut resumed);
@@ -644,6 +650,13 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
         }
         let output_due = step == 0 || t >= next_out - eps || finished || stopped.is_some();
         let output_due = output_due && !skip;
+        // A checkpoint between outputs (--checkpoint-every), where a stop
+        // could be served: Restart.bin alone, no snapshot and no rows.
+        let checkpoint_due = !output_due
+            && !skip
+            && step > step0
+            && (fsi.is_none() || sync_due)
+            && opts.checkpoint_every.is_some_and(|s| last_checkpoint.elapsed().as_secs_f64() >= s);
         let probe_due = !skip && plan.has(Stage::Probes) && (probe_interval == 0.0 || t >= next_probe - eps);
         if probe_due {
             let samples = solid.sample(&probe_idx);
@@ -665,11 +678,12 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
                 rw.write(t, &rows)?;
             }
         }
-        if !skip && (output_due || sync_due) {
-            // Velocity at the integer time for the output or the fluid, then the second half kick.
+        if !skip && (output_due || sync_due || checkpoint_due) {
+            // Velocity at the integer time for the output, the checkpoint or
+            // the fluid, then the second half kick.
             solid.integrate(&integrate_input(t, if step == 0 { 0.0 } else { 0.5 * dt }, 0.0));
         }
-        if output_due {
+        if output_due || checkpoint_due {
             let h = solid.health();
             if let Some(i) = h.non_finite {
                 return Err(diagnose_non_finite(case, p, i, t, step, &writer));
@@ -683,52 +697,56 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
             // The solid's part of this output's restart file (u, v and the
             // bond masks from the fields just read).
             let solid_checkpoint = solid.checkpoint(&fields);
-            // Energy may only grow through work: loads, gravity, imposed
-            // velocities; failures (a broken bond with T < 0 can release
-            // non-local energy) also reset the reference.
-            let quiet = !driven && failures.total == failures_at_output;
-            if let Err((e0, t0)) = energy.check(energies.kinetic + energies.strain, t, quiet) {
-                return Err(format!(
+            let fluid = if checkpoint_due {
+                fsi.as_mut().map(|c| c.checkpoint())
+            } else {
+                // Energy may only grow through work: loads, gravity, imposed
+                // velocities; failures (a broken bond with T < 0 can release
+                // non-local energy) also reset the reference.
+                let quiet = !driven && failures.total == failures_at_output;
+                if let Err((e0, t0)) = energy.check(energies.kinetic + energies.strain, t, quiet) {
+                    return Err(format!(
                     "health check failed at step {step}, t = {t:.6e} s: the total energy (kinetic + strain) grew from {e0:.6e} J at t = {t0:.6e} s to {:.6e} J (+{:.2} %) with no load, gravity or imposed velocity acting and no particle failing: the time integration is unstable; usually the time step is above the stable bound (a forced Dt, or DtSafety > 1) or the collision factor K is extreme. Last good snapshot: {}",
                     energies.kinetic + energies.strain,
                     100.0 * ((energies.kinetic + energies.strain) / e0 - 1.0),
                     last(&writer)
                 ));
-            }
-            // The second half kick after the output still uses this step's
-            // forces: a load in them does work in the next interval.
-            driven = case.gravity != [0.0, 0.0] || loaded || fsi.is_some();
-            failures_at_output = failures.total;
-            writer.output(
-                p,
-                fields,
-                energies,
-                t,
-                step,
-                dt,
-                residual,
-                damping,
-                wall0 + start.elapsed().as_secs_f64(),
-                precision,
-            )?;
-            log::info!(
-                "output {:4}: t = {t:.6e} s, step {step}, kinetic {:.4e} J, strain {:.4e} J{}{}",
-                writer.outputs - 1,
-                energies.kinetic,
-                energies.strain,
-                if relax.is_some() {
-                    format!(", residual {residual:.3e}")
-                } else {
-                    String::new()
-                },
-                progress.line(t)
-            );
-            while next_out <= t + eps {
-                next_out += case.exec.time_out;
-            }
-            let fluid = match fsi.as_mut() {
-                Some(c) => Some(c.output(wall0 + start.elapsed().as_secs_f64())?),
-                None => None,
+                }
+                // The second half kick after the output still uses this step's
+                // forces: a load in them does work in the next interval.
+                driven = case.gravity != [0.0, 0.0] || loaded || fsi.is_some();
+                failures_at_output = failures.total;
+                writer.output(
+                    p,
+                    fields,
+                    energies,
+                    t,
+                    step,
+                    dt,
+                    residual,
+                    damping,
+                    wall0 + start.elapsed().as_secs_f64(),
+                    precision,
+                )?;
+                log::info!(
+                    "output {:4}: t = {t:.6e} s, step {step}, kinetic {:.4e} J, strain {:.4e} J{}{}",
+                    writer.outputs - 1,
+                    energies.kinetic,
+                    energies.strain,
+                    if relax.is_some() {
+                        format!(", residual {residual:.3e}")
+                    } else {
+                        String::new()
+                    },
+                    progress.line(t)
+                );
+                while next_out <= t + eps {
+                    next_out += case.exec.time_out;
+                }
+                match fsi.as_mut() {
+                    Some(c) => Some(c.output(wall0 + start.elapsed().as_secs_f64())?),
+                    None => None,
+                }
             };
             // The checkpoint of this output: everything the loop needs to
             // go on from here, and the length of every CSV.
@@ -774,7 +792,8 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
             };
             crate::io::restart::write(&opts.out_dir, &restart)?;
             log::debug!("Restart.bin written in {:.3} s", t_checkpoint.elapsed().as_secs_f64());
-            if finished || stopped.is_some() {
+            last_checkpoint = Instant::now();
+            if output_due && (finished || stopped.is_some()) {
                 break;
             }
         }
@@ -790,7 +809,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
             }
             c.sync(&mut solid, step, s_out - step)?;
         }
-        if skip || output_due || sync_due {
+        if skip || output_due || sync_due || checkpoint_due {
             let ii = integrate_input(t + 0.5 * dt, 0.5 * dt, dt);
             driven |= ii.velocity.iter().any(|v| v[0] != 0.0 || v[1] != 0.0);
             solid.integrate(&ii);

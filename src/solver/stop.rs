@@ -159,13 +159,14 @@ pub fn output_passing_stops(cmd: &mut std::process::Command, policy: &StopPolicy
     })
 }
 
-/// Parses `--wall-max` (solver and study): a finite number of seconds, zero
-/// or more; the error is one line naming the option and the value.
-pub fn parse_wall_max(s: Option<&str>) -> Result<Option<f64>, String> {
+/// Parses a wall time of option `name` (`--wall-max`, `--checkpoint-every`;
+/// solver and study): a finite number of seconds, zero or more; the error
+/// is one line naming the option and the value.
+pub fn parse_seconds(name: &str, s: Option<&str>) -> Result<Option<f64>, String> {
     match s.map(|t| (t, t.trim().parse::<f64>())) {
         None => Ok(None),
         Some((_, Ok(x))) if x.is_finite() && x >= 0.0 => Ok(Some(x)),
-        Some((t, _)) => Err(format!("--wall-max {t}: expected a wall time in seconds (a finite number >= 0)")),
+        Some((t, _)) => Err(format!("{name} {t}: expected a wall time in seconds (a finite number >= 0)")),
     }
 }
 
@@ -219,7 +220,8 @@ mod tests {
     }
 
     #[test]
-    fn wall_max_is_a_finite_time_of_zero_or_more() {
+    fn wall_times_are_finite_and_zero_or_more() {
+        let parse_wall_max = |s| parse_seconds("--wall-max", s);
         assert_eq!(parse_wall_max(None), Ok(None));
         assert_eq!(parse_wall_max(Some("0")), Ok(Some(0.0)));
         assert_eq!(parse_wall_max(Some(" 3600 ")), Ok(Some(3600.0)));

@@ -465,7 +465,7 @@ fn run_all(
     }
     let (gencase, solver) = (sibling("gencase")?, sibling("lpmsph-solver")?);
     let study_start = std::time::Instant::now();
-    let wall_max = lpmsph::solver::stop::parse_wall_max(a.wall_max.as_deref())?;
+    let wall_max = lpmsph::solver::stop::parse_seconds("--wall-max", a.wall_max.as_deref())?;
     if refs.is_empty() {
         lpmsph::say!("{}: no <validation> references: the study reports cost only", a.case.display());
     }
