@@ -355,14 +355,21 @@ fn checkpoints_between_outputs_change_nothing_and_a_sigkill_loses_only_what_foll
     // warning between two outputs, the run goes on from its last checkpoint
     // (not its last output) to the same outputs again.
     let d = scratch("stop_checkpoint_every");
-    ok(&gencase("xml_cases/fsi_momentum/Box_Def.xml", &d, &[("E", "1e9"), ("dp", "0.0025")]), "gencase");
+    ok(
+        &gencase("xml_cases/fsi_momentum/Box_Def.xml", &d, &[("E", "1e9"), ("dp", "0.0025")]),
+        "gencase",
+    );
     let common = ["--backend", "cpu", "--threads", "1", "--time-max", "0.05"];
     let (a, b, c) = (d.join("straight"), d.join("checkpointed"), d.join("killed"));
     ok(&solve_into(&d, &a, &common, &[]), "the straight run");
     ok(&solve_into(&d, &b, &common, &["--checkpoint-every", "0"]), "the checkpointed run");
     assert_eq!(assert_rows_kept(&a, &b, 0), assert_rows_kept(&b, &a, 0), "the same CSV files");
     same_final_solid(&a, &b);
-    assert_eq!(lpmsph::io::snapshot::list(&a).len(), lpmsph::io::snapshot::list(&b).len(), "no extra snapshot");
+    assert_eq!(
+        lpmsph::io::snapshot::list(&a).len(),
+        lpmsph::io::snapshot::list(&b).len(),
+        "no extra snapshot"
+    );
 
     let mut args: Vec<&str> = vec!["--out", c.to_str().unwrap()];
     args.extend_from_slice(&common);
@@ -384,7 +391,10 @@ fn checkpoints_between_outputs_change_nothing_and_a_sigkill_loses_only_what_foll
     ok(&o, "the restart");
     let log = std::fs::read_to_string(c.join("Run.log")).unwrap();
     let from = log.lines().find(|l| l.contains("restart: continuing")).expect("the restart's line");
-    assert!(!from.contains("from t = 5.") && !from.contains("from t = 1.0"), "went on from an output, not a checkpoint: {from}");
+    assert!(
+        !from.contains("from t = 5.") && !from.contains("from t = 1.0"),
+        "went on from an output, not a checkpoint: {from}"
+    );
     assert_eq!(assert_rows_kept(&a, &c, 0), assert_rows_kept(&c, &a, 0), "the same CSV files");
     same_final_solid(&a, &c);
     let fluid_vtu = |dir: &Path| std::fs::read(last_file(&dir.join("vtk"), "PartFluid_", ".vtu")).unwrap();
