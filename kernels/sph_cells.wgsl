@@ -2,7 +2,10 @@
 // 2h, rebuilt before every interaction): the Tait pressure of every particle,
 // the cell of each active particle at its current position (NONE outside the
 // grid) and its slot in the cell from an atomic count. The counts are zero on
-// entry (sph_scan clears them after reading).
+// entry (sph_scan clears them after reading). Along a periodic axis the
+// grid holds the period in whole cells (peri / n, at least 2h) and the
+// cell index wraps, so a particle a little past the period's end (a
+// predictor's midpoint, a moving wall) still lies in the grid.
 // CPU twin: the pressure loop and Cells::build in CpuFluid::interact.
 
 @group(0) @binding(0) var<storage, read> pos: array<vec2<f32>>;
@@ -24,10 +27,11 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var c = NONE;
     let p = pos[i];
     if (is_active(info[i]) && !non_finite(p.x) && !non_finite(p.y)) {
-        let x = floor(p.x / fp.cell);
-        let z = floor(p.y / fp.cell);
-        if (x >= 0.0 && z >= 0.0 && x < f32(fp.nx) && z < f32(fp.nz)) {
-            c = u32(x) + u32(z) * fp.nx;
+        let size = vec2<f32>(select(fp.cell, fp.peri.x / f32(fp.nx), fp.peri.x > 0.0), select(fp.cell, fp.peri.y / f32(fp.nz), fp.peri.y > 0.0));
+        let x = cell_index(p.x / size.x, fp.nx, fp.peri.x > 0.0);
+        let z = cell_index(p.y / size.y, fp.nz, fp.peri.y > 0.0);
+        if (x != NONE && z != NONE) {
+            c = x + z * fp.nx;
         }
     }
     cell[i] = c;

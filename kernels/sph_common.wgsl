@@ -75,8 +75,8 @@ struct Fluid {
     shift_mode: u32,    // shifting: 0 none, 1 off beside any wall, 2 beside a fixed wall, 3 full
     damp_n: u32,        // damping zones (DualSPHysics <damping>), at most 8
     dt_fixed: f32,      // DtFixed [s]: the step of every step (0: the CFL step)
-    damp_pad1: u32,
-    damp_pad2: u32,
+    peri: vec2<f32>,    // period along x and z [m] (0: not periodic); the
+                        // period starts at the origin and spans the domain
     // zone k: damp[2k] = (normal x, normal z, depth of the position origin
     // past the zone's start [m], dist [m]), damp[2k + 1] = (overlimit [m],
     // redumax [1/s], factor x, factor z)
@@ -175,19 +175,87 @@ fn kernel_f(r: f32) -> f32 {
     return -0.75 * fp.ad * a * a / (h * h * q);
 }
 
-// The 3 x 3 cells around cell c (clamped to the grid): rows z0..=z1, and
-// in each row the contiguous range of cells x0..=x1.
+// The 3 x 3 cells around cell c (clamped to the grid, wrapped along a
+// periodic axis, whose period holds at least 3 cells): rows
+// (z0 + k) % nz for k < nrows, and in each row the contiguous range of
+// cells x0..=x1 and, along a periodic x at an end of the grid, the column
+// xa across the period's end (NONE otherwise): a kernel walks segment 0
+// (x0..=x1) and then segment 1 (xa) of each row.
+// CPU twin: Cells::for_near in CpuFluid.
 struct Stencil {
     x0: u32,
     x1: u32,
+    xa: u32,
     z0: u32,
-    z1: u32,
+    nrows: u32,
 }
 
 fn stencil(c: u32) -> Stencil {
     let cx = c % fp.nx;
     let cz = c / fp.nx;
-    return Stencil(max(cx, 1u) - 1u, min(cx + 1u, fp.nx - 1u), max(cz, 1u) - 1u, min(cz + 1u, fp.nz - 1u));
+    var s = Stencil(max(cx, 1u) - 1u, min(cx + 1u, fp.nx - 1u), NONE, 0u, 0u);
+    if (fp.peri.x > 0.0) {
+        if (cx == 0u) {
+            s.xa = fp.nx - 1u;
+        } else if (cx == fp.nx - 1u) {
+            s.xa = 0u;
+        }
+    }
+    if (fp.peri.y > 0.0) {
+        s.z0 = cz + fp.nz - 1u;
+        s.nrows = 3u;
+    } else {
+        s.z0 = max(cz, 1u) - 1u;
+        s.nrows = min(cz + 1u, fp.nz - 1u) + 1u - s.z0;
+    }
+    return s;
+}
+
+// r_i - r_j = d to the nearest image of j across periodic boundaries.
+// CPU twin: Periodic::image.
+fn nearest(d: vec2<f32>) -> vec2<f32> {
+    var r = d;
+    if (fp.peri.x > 0.0) {
+        r.x -= fp.peri.x * round(r.x / fp.peri.x);
+    }
+    if (fp.peri.y > 0.0) {
+        r.y -= fp.peri.y * round(r.y / fp.peri.y);
+    }
+    return r;
+}
+
+// Position p brought into the period [0, peri) along the periodic axes
+// (the step's last update, as CpuFluid::exclude does).
+// CPU twin: Periodic::wrap.
+fn wrapped(p: vec2<f32>) -> vec2<f32> {
+    var q = p;
+    if (fp.peri.x > 0.0 && !(q.x >= 0.0 && q.x < fp.peri.x)) {
+        q.x -= fp.peri.x * floor(q.x / fp.peri.x);
+        if (q.x >= fp.peri.x) {
+            q.x = 0.0;
+        }
+    }
+    if (fp.peri.y > 0.0 && !(q.y >= 0.0 && q.y < fp.peri.y)) {
+        q.y -= fp.peri.y * floor(q.y / fp.peri.y);
+        if (q.y >= fp.peri.y) {
+            q.y = 0.0;
+        }
+    }
+    return q;
+}
+
+// Cell index along an axis of n cells of the scaled coordinate x
+// (position / cell size), wrapped when `periodic`; NONE outside the grid.
+fn cell_index(x: f32, n: u32, periodic: bool) -> u32 {
+    let f = floor(x);
+    if (f >= 0.0 && f < f32(n)) {
+        return u32(f);
+    }
+    if (periodic && !non_finite(x)) {
+        let w = f - f32(n) * floor(f / f32(n));
+        return min(u32(max(w, 0.0)), n - 1u);
+    }
+    return NONE;
 }
 
 // Why a fluid particle at position p with velocity v and density offset r

@@ -93,6 +93,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     if (DAMP) {
         v = damped(p, v, dt);
     }
+    p = wrapped(p);
     pos[i] = p;
     vel[i] = v;
     rho[i] = r;

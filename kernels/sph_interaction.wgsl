@@ -113,16 +113,23 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     let ci = cell[i];
     if (ci != NONE) {
         let st = stencil(ci);
-        for (var z = st.z0; z <= st.z1; z++) {
-            let row = z * fp.nx;
-            let kb = start[row + st.x1 + 1u];
-            for (var k = start[row + st.x0]; k < kb; k++) {
+        // Each row of the stencil in two segments (see Stencil).
+        for (var q = 0u; q < 2u * st.nrows; q++) {
+            let row = ((st.z0 + q / 2u) % fp.nz) * fp.nx;
+            var kr = vec2<u32>(start[row + st.x0], start[row + st.x1 + 1u]);
+            if (q % 2u == 1u) {
+                if (st.xa == NONE) {
+                    continue;
+                }
+                kr = vec2<u32>(start[row + st.xa], start[row + st.xa + 1u]);
+            }
+            for (var k = kr.x; k < kr.y; k++) {
                 let j = order[k];
                 let fluid_j = is_fluid(info[j]);
                 if (j == i || (!fluid_i && !fluid_j)) {
                     continue;
                 }
-                let d = pi - pos[j];
+                let d = nearest(pi - pos[j]);
                 let r2 = d.x * d.x + d.y * d.y;
                 if (r2 >= sup2 || r2 < tiny) {
                     continue;
@@ -141,7 +148,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
                 if (fluid_i && fluid_j && fp.diff != 0u) {
                     var dr = ri - rj;
                     if (fp.diff == 2u) {
-                        dr += fp.rho0 * pow1pm1(fp.rho0 * fp.g * (pi.y - pos[j].y) / fp.b, fp.inv_gamma);
+                        dr += fp.rho0 * pow1pm1(fp.rho0 * fp.g * d.y / fp.b, fp.inv_gamma);
                     }
                     drho += 2.0 * fp.delta * h * fp.c0 * dr * vj * (f * r2) / (r2 + fp.eta2);
                 }

@@ -30,15 +30,22 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         let vi = vel[i];
         let sup = 2.0 * fp.h;
         let st = stencil(ci);
-        for (var z = st.z0; z <= st.z1; z++) {
-            let row = z * fp.nx;
-            let kb = start[row + st.x1 + 1u];
-            for (var k = start[row + st.x0]; k < kb; k++) {
+        // Each row of the stencil in two segments (see Stencil).
+        for (var q = 0u; q < 2u * st.nrows; q++) {
+            let row = ((st.z0 + q / 2u) % fp.nz) * fp.nx;
+            var kr = vec2<u32>(start[row + st.x0], start[row + st.x1 + 1u]);
+            if (q % 2u == 1u) {
+                if (st.xa == NONE) {
+                    continue;
+                }
+                kr = vec2<u32>(start[row + st.xa], start[row + st.xa + 1u]);
+            }
+            for (var k = kr.x; k < kr.y; k++) {
                 let j = order[k];
                 if (j == i) {
                     continue;
                 }
-                let d = pi - pos[j];
+                let d = nearest(pi - pos[j]);
                 let r = sqrt(d.x * d.x + d.y * d.y);
                 if (r >= sup || r == 0.0) {
                     continue;

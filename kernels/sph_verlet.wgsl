@@ -80,6 +80,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     if (DAMP) {
         vn = damped(p, vn, dt);
     }
+    p = wrapped(p);
     pos[i] = p;
     vel[i] = vn;
     rho[i] = r;

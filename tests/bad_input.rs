@@ -1408,3 +1408,58 @@ fn bad_motion() {
     let (_, _, line) = gencase_fails("motion/coupled", "bad.xml", &text, &[]);
     assert_says(&line, &["<motion>", "with an LPM solid"]);
 }
+
+/// Bad periodic boundaries (DualSPHysics' `XPeriodicInc*` / `ZPeriodicInc*`
+/// keys): one line naming the file, the parameter and what was expected.
+#[test]
+fn bad_periodic() {
+    const P: &str = include_str!("../xml_cases/poiseuille/Poiseuille_Def.xml");
+    let key = r#"<parameter key="XPeriodicIncZ" value="0" comment="periodic along x, no shift in z" />"#;
+    assert!(P.contains(key));
+    for (test, to, says) in [
+        (
+            "periodic/increment",
+            r#"<parameter key="XPeriodicIncZ" value="0.0001" />"#,
+            "XPeriodicIncZ = 0.0001: only a zero increment is offered",
+        ),
+        (
+            "periodic/y",
+            r#"<parameter key="YPeriodicIncZ" value="0" />"#,
+            "YPeriodicIncZ: periodic in y cannot be used in 2D",
+        ),
+        (
+            "periodic/unknown",
+            r#"<parameter key="XPeriodic" value="1" />"#,
+            "unknown periodic key 'XPeriodic'",
+        ),
+        (
+            "periodic/no_value",
+            r#"<parameter key="ZPeriodicIncX" />"#,
+            "missing attribute 'value'",
+        ),
+    ] {
+        let text = P.replacen(key, to, 1);
+        let (input, _, line) = gencase_fails(test, "bad.xml", &text, &[]);
+        assert_says(&line, &[&at(&input, line_of(&text, to)), says]);
+    }
+    // A period shorter than three cells of 2h (here two: 0.2 mm against 2h = 75 um).
+    let (input, _, line) = gencase_fails("periodic/short", "bad.xml", P, &[("period", "0.0002")]);
+    assert_says(
+        &line,
+        &[
+            &input.display().to_string(),
+            "XPeriodicInc",
+            "period along x (2.0000e-4 m",
+            "holds 2 cells of 2h",
+            "at least 3",
+        ],
+    );
+    // Periodic keys where no fluid is drawn, and with an LPM solid.
+    let solid = edit(r#"<parameter key="TimeMax""#, &format!(r#"{key}<parameter key="TimeMax""#));
+    let (_, _, line) = gencase_fails("periodic/no_fluid", "bad.xml", &solid, &[]);
+    assert_says(&line, &["XPeriodicIncZ", "the geometry draws no fluid"]);
+    let boxc = include_str!("../xml_cases/fsi_momentum/Box_Def.xml");
+    let text = boxc.replacen(r#"<parameter key="TimeMax""#, &format!(r#"{key}<parameter key="TimeMax""#), 1);
+    let (_, _, line) = gencase_fails("periodic/coupled", "bad.xml", &text, &[]);
+    assert_says(&line, &["periodic boundaries with an LPM solid are not offered"]);
+}

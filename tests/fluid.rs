@@ -807,3 +807,101 @@ fn shifting_evens_out_the_dam_break_particles_and_keeps_its_front() {
     assert!(ds < 0.5 * dn, "shifting leaves the bulk as disordered: {ds:.4} against {dn:.4}");
     assert!(worst < 0.02, "shifting moves the front by {:.2} %", 100.0 * worst);
 }
+
+/// Poiseuille flow between plates L = 1 mm apart, periodic along x
+/// (`xml_cases/poiseuille`, DualSPHysics' `XPeriodicIncZ`), driven from
+/// rest by a body force F along x, laminar viscosity nu = 1e-6 m^2/s,
+/// against the series solution (`reference.csv`), at dp = L/20 and L/40
+/// to t = 0.8 s (the slowest mode then at 4e-4 of its start). The DBC
+/// walls slip (their particles are at rest, where the profile's continuation
+/// would be negative): the flow runs faster than the no-slip solution, as
+/// through plates 0.6-0.7 dp further apart, and the error falls with dp
+/// (docs/VALIDATION.md, with L/80). Asserted:
+/// - the steady centre velocity within 15 % of F L^2 / (8 nu) at L/20 and
+///   within 8.5 % at L/40 (measured +13.2 %, +7.4 %), ahead of it, the
+///   error at L/40 below 0.65 of that at L/20;
+/// - the steady profile at z = L/8 ... 7L/8 within 12 % of the parabola
+///   at L/40 away from the walls (z in [L/4, 3L/4]) and symmetric about the
+///   mid-plane to 1e-3 of the centre's velocity;
+/// - the rise v(L/2, t) / v(L/2, 0.8 s) within 6 % of the solution's
+///   v(L/2, t) / v_max at t = 0.1-0.5 s at L/40, closer than at L/20;
+/// - the velocity on the period's end (x = 0, seen through the images
+///   across it) the mid-period one's; no particle excluded.
+#[test]
+fn poiseuille_flow_between_periodic_plates_follows_morris() {
+    let (l, vmax) = (1e-3, 1e-4 * 1e-6 / (8.0 * 1e-6));
+    let reference = csv(&root().join("xml_cases/poiseuille/reference.csv"));
+    let steady: Vec<(f64, f64)> = reference.iter().filter(|r| r[0].is_infinite()).map(|r| (r[1], r[2])).collect();
+    assert_eq!(steady.len(), 7, "the steady profile at 7 heights");
+    let centre_at = |t: f64| {
+        reference
+            .iter()
+            .find(|r| (r[0] - t).abs() < 1e-9 && (r[1] - 0.5 * l).abs() < 1e-12)
+            .map(|r| r[2])
+            .unwrap()
+    };
+    // (centre error, worst profile error in [L/4, 3L/4], worst rise error)
+    let run = |n: u32| -> (f64, f64, f64) {
+        let t0 = std::time::Instant::now();
+        let d = pipeline(
+            "xml_cases/poiseuille/Poiseuille_Def.xml",
+            &format!("poiseuille_{n}"),
+            &[("dp0", &format!("{:e}", l / n as f64)), ("tmax", "0.8")],
+            &["--threads", "2"],
+        );
+        let wall = t0.elapsed().as_secs_f64();
+        let summary = std::fs::read_to_string(d.join("Run.summary")).unwrap();
+        assert!(summary.contains("excluded 0 "), "L/{n}: no particle excluded: {summary}");
+        let g = csv(&d.join("Gauges.csv"));
+        let last = g.last().unwrap();
+        assert!((last[0] - 0.8).abs() < 0.011, "L/{n}: gauges to 0.8 s, last {}", last[0]);
+        // Columns: time, then vx, vz of v_0125 ... v_0875, v_edge.
+        let vx = |row: &[f64], k: usize| row[1 + 2 * k];
+        let vc = vx(last, 3);
+        let centre = vc / vmax - 1.0;
+        let mut profile = 0.0f64;
+        for (k, &(z, v)) in steady.iter().enumerate() {
+            let err = vx(last, k) / v - 1.0;
+            let sym = (vx(last, k) - vx(last, 6 - k)).abs() / vc;
+            assert!(sym < 1e-3, "L/{n}: profile asymmetric at z = {z}: {sym:.2e}");
+            if (0.25 * l - 1e-12..=0.75 * l + 1e-12).contains(&z) {
+                profile = profile.max(err.abs());
+            }
+            println!(
+                "Poiseuille L/{n}: z = {:.3} L: vx {:.5e} m/s against {v:.5e} ({:+.2} %)",
+                z / l,
+                vx(last, k),
+                100.0 * err
+            );
+        }
+        let edge = (vx(last, 7) / vc - 1.0).abs();
+        assert!(edge < 1e-6, "L/{n}: the velocity on the period's end differs by {edge:.1e}");
+        let mut rise = 0.0f64;
+        for t in [0.1, 0.2, 0.3, 0.5] {
+            let row = g.iter().find(|r| (r[0] - t).abs() < 0.004).unwrap();
+            let err = (vx(row, 3) / vc) / (centre_at(t) / vmax) - 1.0;
+            println!(
+                "Poiseuille L/{n}: t = {t} s: v(L/2) / v(L/2, 0.8 s) {:.4} against {:.4} ({:+.2} %)",
+                vx(row, 3) / vc,
+                centre_at(t) / vmax,
+                100.0 * err
+            );
+            rise = rise.max(err.abs());
+        }
+        println!(
+            "Poiseuille L/{n}: centre {vc:.5e} m/s against F L^2 / (8 nu) = {vmax:.5e} ({:+.2} %), profile in [L/4, 3L/4] within {:.2} %, rise within {:.2} %, period's end within {edge:.1e}; {}; {wall:.1} s wall (2 threads)",
+            100.0 * centre,
+            100.0 * profile,
+            100.0 * rise,
+            summary.lines().filter(|l| l.starts_with("steps") || l.starts_with("particles")).collect::<Vec<_>>().join(", ")
+        );
+        (centre, profile, rise)
+    };
+    let (c20, _, r20) = run(20);
+    let (c40, p40, r40) = run(40);
+    assert!(c20 > 0.0 && c20 < 0.15, "L/20: centre off by {c20}");
+    assert!(c40 > 0.0 && c40 < 0.085, "L/40: centre off by {c40}");
+    assert!(c40 < 0.65 * c20, "the error falls with dp: {c40} at L/40 against {c20} at L/20");
+    assert!(p40 < 0.12, "L/40: profile off by {p40}");
+    assert!(r40 < 0.06 && r40 < r20, "the rise: {r40} at L/40, {r20} at L/20");
+}

@@ -69,6 +69,7 @@ fn dam_break(dp: f64, col: (f64, f64), kernel: KernelKind, viscosity: Viscosity,
         euler_when_dt_changes: false,
         shifting: None,
         damping: Default::default(),
+        periodic: Default::default(),
     };
     let (mut kind, mut pos) = (Vec::new(), Vec::new());
     let wall0 = 3.0 * dp; // inner face of the left and bottom walls
@@ -858,4 +859,77 @@ fn fixed_time_step_is_taken_on_both_backends() {
         "DtFixed {fixed:.4e} s (half the CFL step {dt_cfl:.4e} s), 60 Verlet steps: GPU vs CPU positions {ep:.2e} dp, densities {er:.2e}"
     );
     assert!(ep < 1e-4 && er < 3e-7, "positions {ep:.2e} dp, densities {er:.2e}");
+}
+
+/// Periodic boundaries on both backends (the wrapped cells of sph_cells,
+/// the stencil's column across the period's end and the nearest images of
+/// sph_interaction and sph_sps, the positions brought back into the period
+/// by the step's last update): the Taylor-Green vortex of
+/// `tests/periodic.rs` (40 x 40 particles, a box periodic along x and z)
+/// carried by a drift (2, 1) m/s, so that particles cross both ends of
+/// both periods, 120 steps of each integrator. The GPU takes the CPU's dt
+/// sequence and follows its positions (nearest image: a particle on a
+/// period's end may sit on either side), densities and vortex energy; no
+/// particle is excluded and every one is inside the period on both.
+#[test]
+fn periodic_vortex_crossing_both_ends_matches_on_both_backends() {
+    let Some(ctx) = gpu() else { return };
+    let (mut set, kind, pos, rho, mass, vel) = common::taylor_green(40, 1.0, 1.0, 0.01, [2.0, 1.0]);
+    let pos: Vec<[f64; 2]> = pos.iter().map(|p| [f32r(p[0]), f32r(p[1])]).collect();
+    let rho: Vec<f64> = rho.iter().map(|r| f32r(r - 1000.0) + 1000.0).collect();
+    let mass: Vec<f64> = mass.iter().map(|&m| f32r(m)).collect();
+    let vel: Vec<[f64; 2]> = vel.iter().map(|v| [f32r(v[0]), f32r(v[1])]).collect();
+    let period = set.periodic;
+    for integrator in [Integrator::Symplectic, Integrator::Verlet { steps: 40 }] {
+        set.integrator = integrator;
+        let s = Scene {
+            set,
+            kind: kind.clone(),
+            pos: pos.clone(),
+            rho: rho.clone(),
+            mass: mass.clone(),
+        };
+        let mut c = cpu_fluid(&s);
+        c.vel.clone_from(&vel);
+        let mut g = gpu_fluid(ctx.clone(), &s);
+        g.set_velocities(&vel).unwrap();
+        let steps = 120;
+        let mut edt = 0.0f64;
+        for k in 0..steps {
+            let (dc, dg) = (c.step().unwrap(), g.step().unwrap());
+            edt = edt.max((dg / dc - 1.0).abs());
+            assert!(
+                (dg / dc - 1.0).abs() < 1e-5,
+                "{integrator:?}: dt of step {k}: gpu {dg:e} cpu {dc:e}"
+            );
+        }
+        let (cs, gs) = (FluidState::of_cpu(&c), g.read_state());
+        let (mut ep, mut er, mut crossed) = (0.0f64, 0.0f64, 0usize);
+        for i in 0..s.pos.len() {
+            let im = period.image(cs.pos[i], gs.pos[i]);
+            ep = ep.max((cs.pos[i][0] - im[0]).hypot(cs.pos[i][1] - im[1]) / s.set.dp);
+            er = er.max((cs.rho[i] - gs.rho[i]).abs() / cs.rho[i]);
+            // Wrapped back: now below where the drift alone would have taken it.
+            crossed += (cs.pos[i][0] < s.pos[i][0] || cs.pos[i][1] < s.pos[i][1]) as usize;
+            for p in [cs.pos[i], gs.pos[i]] {
+                assert!(
+                    (0.0..1.0).contains(&p[0]) && (0.0..1.0).contains(&p[1]),
+                    "{integrator:?}: particle {i} at {p:?}"
+                );
+            }
+        }
+        let (ke_c, ke_g) = (c.kinetic_energy(), g.kinetic_energy());
+        println!(
+            "periodic vortex, {integrator:?}: {} particles, {steps} steps to t = {:.4} s, {crossed} wrapped across an end: dt {edt:.2e} relative, positions {ep:.2e} dp, densities {er:.2e}, kinetic energy {ke_c:.6e} / {ke_g:.6e} J/m",
+            s.pos.len(),
+            c.time
+        );
+        assert_eq!(c.excluded_counts(), [0; 3]);
+        assert_eq!(g.excluded_counts(), [0; 3]);
+        assert!(crossed > 100, "{integrator:?}: only {crossed} particles crossed an end");
+        // The vortex's densities lie 0.5 % about rho0: f32 rounding of
+        // rho - rho0 over 120 steps.
+        assert!(ep < 1e-4 && er < 1e-6, "{integrator:?}: positions {ep:.2e} dp, densities {er:.2e}");
+        assert!((ke_g / ke_c - 1.0).abs() < 1e-5, "{integrator:?}: kinetic energy {ke_g} vs {ke_c}");
+    }
 }

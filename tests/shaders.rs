@@ -134,8 +134,7 @@ fn fluid_uniform_layout_matches_rust() {
         ("shift_mode", offset_of!(FluidParams, shift_mode)),
         ("damp_n", offset_of!(FluidParams, damp_n)),
         ("dt_fixed", offset_of!(FluidParams, dt_fixed)),
-        ("damp_pad1", offset_of!(FluidParams, damp_pad1)),
-        ("damp_pad2", offset_of!(FluidParams, damp_pad2)),
+        ("peri", offset_of!(FluidParams, peri)),
         ("damp", offset_of!(FluidParams, damp)),
     ];
     assert_eq!(members.len(), want.len(), "every member of Fluid is checked");

@@ -18,7 +18,7 @@
 
 use crate::model::walls::counting_sort;
 pub use crate::stages::sph::Integrator;
-use crate::stages::sph::{in_support, pair, pair_terms, DampingZones, ShiftSums, Shifting, Side, SphConstants, Viscosity};
+use crate::stages::sph::{in_support, pair, pair_terms, DampingZones, Periodic, ShiftSums, Shifting, Side, SphConstants, Viscosity};
 use rayon::prelude::*;
 
 /// What kind of particle.
@@ -95,6 +95,12 @@ pub struct FluidSettings {
     /// after each step the velocity of a fluid particle in a zone is
     /// reduced at its new position ([`DampingZones::apply`]).
     pub damping: DampingZones,
+    /// Periodic boundaries (DualSPHysics `XPeriodicIncZ`, `ZPeriodicIncX`;
+    /// [`Periodic::NONE`] by default): along a periodic axis the fluid
+    /// leaves at one end and comes back at the other, the pairs see each
+    /// other across the ends, and no particle leaves the domain that way.
+    /// The period spans the domain along that axis.
+    pub periodic: Periodic,
 }
 
 impl FluidSettings {
@@ -160,42 +166,79 @@ pub struct CpuFluid {
     solid_range: (usize, usize),
 }
 
-/// Cell-linked list over the domain, cells of size 2h.
+/// Cell-linked list over the domain, cells of size 2h (along a periodic
+/// axis the period divided into whole cells of at least 2h, which wrap).
 #[derive(Default)]
 struct Cells {
     origin: [f64; 2],
-    size: f64,
-    /// size^2 (1 + 1e-12): the squared reach of [`Self::for_in_support`].
+    /// Cell size along x and z.
+    size: [f64; 2],
+    /// support^2 (1 + 1e-12): the squared reach of [`Self::for_in_support`].
     reach2: f64,
     n: [usize; 2],
+    /// The periodic boundaries: the cells wrap along a periodic axis.
+    periodic: Periodic,
     /// Particles of cell c: order[start[c]..start[c + 1]].
     start: Vec<u32>,
     order: Vec<u32>,
 }
 
 impl Cells {
-    fn new(domain: ([f64; 2], [f64; 2]), size: f64) -> Self {
-        let n = [0, 1].map(|d| (((domain.1[d] - domain.0[d]) / size).floor() as usize + 1).max(1));
+    /// The cells over `domain` for the kernel support `support`, wrapping
+    /// along the periodic axes of `periodic` (whose period is the domain's
+    /// extent along them).
+    ///
+    /// # Panics
+    /// When a period holds fewer than [`MIN_PERIODIC_CELLS`] cells of
+    /// `support` (the case set-up refuses such a case first).
+    fn new(domain: ([f64; 2], [f64; 2]), support: f64, periodic: Periodic) -> Self {
+        let mut size = [support; 2];
+        let n = [0, 1].map(|d| {
+            let w = domain.1[d] - domain.0[d];
+            if periodic.along(d) {
+                let n = periodic_cells(periodic.length[d], support);
+                assert!(
+                    n >= MIN_PERIODIC_CELLS,
+                    "a period of {} m holds {n} cells of 2h = {support} m",
+                    periodic.length[d]
+                );
+                size[d] = periodic.length[d] / n as f64;
+                n
+            } else {
+                ((w / support).floor() as usize + 1).max(1)
+            }
+        });
         Self {
             origin: domain.0,
             size,
-            reach2: size * size * (1.0 + 1e-12),
+            reach2: support * support * (1.0 + 1e-12),
             n,
+            periodic,
             start: vec![0; n[0] * n[1] + 1],
             order: Vec::new(),
         }
     }
 
-    fn cell_xy(&self, p: [f64; 2]) -> Option<(usize, usize)> {
-        let x = (p[0] - self.origin[0]) / self.size;
-        let z = (p[1] - self.origin[1]) / self.size;
+    /// Cell index along axis `d` of the scaled coordinate `x` (position
+    /// over cell size from the origin): None outside the grid, except
+    /// along a periodic axis, where it wraps.
+    #[inline(always)]
+    fn index(&self, d: usize, x: f64) -> Option<usize> {
         // For x >= 0 the cast truncates as floor would (without a libm call
         // on targets without SSE4.1); NaN fails the test.
-        if x >= 0.0 && z >= 0.0 && (x as usize) < self.n[0] && (z as usize) < self.n[1] {
-            Some((x as usize, z as usize))
+        if x >= 0.0 && (x as usize) < self.n[d] {
+            Some(x as usize)
+        } else if self.periodic.along(d) && x.is_finite() {
+            Some((x.floor() as i64).rem_euclid(self.n[d] as i64) as usize)
         } else {
             None
         }
+    }
+
+    fn cell_xy(&self, p: [f64; 2]) -> Option<(usize, usize)> {
+        let x = (p[0] - self.origin[0]) / self.size[0];
+        let z = (p[1] - self.origin[1]) / self.size[1];
+        Some((self.index(0, x)?, self.index(1, z)?))
     }
 
     /// Counting sort of the active particles by cell.
@@ -215,12 +258,38 @@ impl Cells {
     #[inline]
     fn for_near(&self, p: [f64; 2], mut f: impl FnMut(usize)) {
         let Some((cx, cz)) = self.cell_xy(p) else { return };
-        for z in cz.saturating_sub(1)..=(cz + 1).min(self.n[1] - 1) {
-            let row = z * self.n[0];
-            let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(self.n[0] - 1));
+        let [nx, nz] = self.n;
+        // Columns x0..=x1 of each row, and along a periodic x the column
+        // across the period's end.
+        let (x0, x1, across) = if !self.periodic.along(0) {
+            (cx.saturating_sub(1), (cx + 1).min(nx - 1), None)
+        } else if cx == 0 {
+            (0, 1, Some(nx - 1))
+        } else if cx == nx - 1 {
+            (nx - 2, nx - 1, Some(0))
+        } else {
+            (cx - 1, cx + 1, None)
+        };
+        let mut row = |z: usize| {
+            let row = z * nx;
             let (a, b) = (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize);
             for &j in &self.order[a..b] {
                 f(j as usize);
+            }
+            if let Some(c) = across {
+                let (a, b) = (self.start[row + c] as usize, self.start[row + c + 1] as usize);
+                for &j in &self.order[a..b] {
+                    f(j as usize);
+                }
+            }
+        };
+        if self.periodic.along(1) {
+            for z in [(cz + nz - 1) % nz, cz, (cz + 1) % nz] {
+                row(z);
+            }
+        } else {
+            for z in cz.saturating_sub(1)..=(cz + 1).min(nz - 1) {
+                row(z);
             }
         }
     }
@@ -233,8 +302,10 @@ impl Cells {
     /// still decide, bit for bit.
     #[inline]
     fn for_in_support(&self, pos: &[[f64; 2]], p: [f64; 2], mut f: impl FnMut(usize)) {
+        let periodic = self.periodic.any();
         self.for_near(p, |j| {
-            let d = [p[0] - pos[j][0], p[1] - pos[j][1]];
+            let pj = if periodic { self.periodic.image(p, pos[j]) } else { pos[j] };
+            let d = [p[0] - pj[0], p[1] - pj[1]];
             if d[0] * d[0] + d[1] * d[1] < self.reach2 {
                 f(j);
             }
@@ -321,6 +392,16 @@ impl Default for NearList {
 #[repr(align(64))]
 struct Packed(Side);
 
+/// Fewest cells of 2h a period may hold: the 3 x 3 stencil must not see
+/// a cell twice, and the nearest image of a neighbour must be the only
+/// one within the support.
+pub const MIN_PERIODIC_CELLS: usize = 3;
+
+/// Whole cells of at least `support` in a period of `length`.
+pub fn periodic_cells(length: f64, support: f64) -> usize {
+    (length / support).floor() as usize
+}
+
 /// Smagorinsky constant and Blin's CI of the SPS model (DualSPHysics).
 const SPS_CS: f64 = 0.12;
 const SPS_CI: f64 = 0.0066;
@@ -343,7 +424,7 @@ impl CpuFluid {
             kind[first..first + count].iter().all(|&k| k == FluidKind::Solid),
             "solid dummies must be contiguous"
         );
-        let cells = Cells::new(set.domain, set.sph.kernel.support());
+        let cells = Cells::new(set.domain, set.sph.kernel.support(), set.periodic);
         Self {
             set,
             vel: vec![[0.0; 2]; n],
@@ -459,16 +540,38 @@ impl CpuFluid {
         self.sides[i].0
     }
 
-    /// Particle `j` as partner of a particle of mass `m_i`: a solid dummy
-    /// takes the mass of the particle it interacts with (paper Eq. 19).
+    /// Particle `j` as partner of particle `si`: at its image nearest to
+    /// `si` across periodic boundaries, and a solid dummy takes the mass
+    /// of the particle it interacts with (paper Eq. 19).
     #[inline(always)]
-    fn partner(&self, j: usize, m_i: f64) -> Side {
+    fn partner(&self, j: usize, si: &Side) -> Side {
         let mut s = self.side(j);
         if self.kind[j] == FluidKind::Solid {
-            s.mass = m_i;
-            s.vol = self.partner_vol(j, m_i);
+            s.mass = si.mass;
+            s.vol = self.partner_vol(j, si.mass);
         }
+        self.seen_from(si.pos, &mut s);
         s
+    }
+
+    /// Moves `s` to its image nearest to `p` (nothing without periodic
+    /// boundaries).
+    #[inline(always)]
+    fn seen_from(&self, p: [f64; 2], s: &mut Side) {
+        if self.set.periodic.any() {
+            s.pos = self.set.periodic.image(p, s.pos);
+        }
+    }
+
+    /// Position of particle `j` seen from `p`: its nearest image across
+    /// periodic boundaries.
+    #[inline(always)]
+    fn pos_from(&self, p: [f64; 2], j: usize) -> [f64; 2] {
+        if self.set.periodic.any() {
+            self.set.periodic.image(p, self.pos[j])
+        } else {
+            self.pos[j]
+        }
     }
 
     /// Volume of particle `j` as partner of a particle of mass `m_i`: its
@@ -487,7 +590,7 @@ impl CpuFluid {
     /// its viscous dt term; `None` beyond the support.
     #[inline(always)]
     fn pair_of(&self, i: usize, si: &Side, j: usize, tau: Option<&[[f64; 3]]>) -> Option<([f64; 2], f64, f64, f64)> {
-        let sj = self.partner(j, si.mass);
+        let sj = self.partner(j, si);
         let t = pair(&self.set.sph, si, &sj, true, self.kind[j] == FluidKind::Fluid)?;
         Some(self.with_sps(i, si, j, &sj, t, tau))
     }
@@ -495,7 +598,7 @@ impl CpuFluid {
     /// [`Self::pair_of`] for a listed neighbour `j` with its kernel factor `f`.
     #[inline(always)]
     fn listed_pair_of(&self, i: usize, si: &Side, j: usize, f: f64, tau: Option<&[[f64; 3]]>) -> ([f64; 2], f64, f64, f64) {
-        let sj = self.partner(j, si.mass);
+        let sj = self.partner(j, si);
         let t = pair_terms(&self.set.sph, si, &sj, true, self.kind[j] == FluidKind::Fluid, f);
         self.with_sps(i, si, j, &sj, t, tau)
     }
@@ -546,7 +649,8 @@ impl CpuFluid {
             if j == i {
                 return;
             }
-            let d = [pi[0] - self.pos[j][0], pi[1] - self.pos[j][1]];
+            let pj = self.pos_from(pi, j);
+            let d = [pi[0] - pj[0], pi[1] - pj[1]];
             let r2 = d[0] * d[0] + d[1] * d[1];
             let r = r2.sqrt();
             let f = c.kernel.f(r);
@@ -598,7 +702,9 @@ impl CpuFluid {
                 if j == i || self.kind[j] != FluidKind::Fluid {
                     return;
                 }
-                if let Some(t) = pair(c, &si, &self.side(j), false, true) {
+                let mut sj = self.side(j);
+                self.seen_from(si.pos, &mut sj);
+                if let Some(t) = pair(c, &si, &sj, false, true) {
                     drho += t.drho;
                 }
             });
@@ -612,7 +718,10 @@ impl CpuFluid {
             vdt = vdt.max(vj);
             if let (true, Some(s)) = (SHIFT, &self.set.shifting) {
                 // The partner's state is on the cache line the pair term read.
-                let pj = self.sides[j].0.pos;
+                let mut pj = self.sides[j].0.pos;
+                if self.set.periodic.any() {
+                    pj = self.set.periodic.image(si.pos, pj);
+                }
                 let kj = self.kind[j];
                 let d = [si.pos[0] - pj[0], si.pos[1] - pj[1]];
                 shift.add(
@@ -1015,12 +1124,24 @@ impl CpuFluid {
 
     /// Excludes the fluid particles that left the domain or the density
     /// limits, or hold non-finite values.
+    ///
+    /// Along a periodic axis nothing leaves: the fluid particles are
+    /// brought back into the period first.
     fn exclude(&mut self) {
-        let (lo, hi) = self.set.domain;
+        let (mut lo, mut hi) = self.set.domain;
         let (rmin, rmax) = self.set.rho_limits;
+        let periodic = self.set.periodic;
+        for d in 0..2 {
+            if periodic.along(d) {
+                (lo[d], hi[d]) = (f64::NEG_INFINITY, f64::INFINITY);
+            }
+        }
         for i in 0..self.len() {
             if self.kind[i] != FluidKind::Fluid || !self.is_active(i) {
                 continue;
+            }
+            if periodic.any() {
+                self.pos[i] = periodic.wrap(self.pos[i]);
             }
             let (p, v, r) = (self.pos[i], self.vel[i], self.rho[i]);
             let why = if !(p[0].is_finite() && p[1].is_finite() && v[0].is_finite() && v[1].is_finite() && r.is_finite()) {
@@ -1072,7 +1193,8 @@ impl CpuFluid {
             if self.kind[i] != FluidKind::Fluid || !self.is_active(i) {
                 continue;
             }
-            let r = ((x[0] - self.pos[i][0]).powi(2) + (x[1] - self.pos[i][1]).powi(2)).sqrt();
+            let pi = self.pos_from(x, i);
+            let r = ((x[0] - pi[0]).powi(2) + (x[1] - pi[1]).powi(2)).sqrt();
             let w = k.w(r) * self.mass[i] / self.rho[i];
             if w > 0.0 {
                 add(i, w);
@@ -1170,7 +1292,8 @@ impl CpuFluid {
             let (pb, rb) = (self.pressure(b), self.rho[b]);
             let mut a = [0.0; 2];
             for &(j, pj) in &fluid {
-                let d = [self.pos[b][0] - self.pos[j][0], self.pos[b][1] - self.pos[j][1]];
+                let xj = self.pos_from(self.pos[b], j);
+                let d = [self.pos[b][0] - xj[0], self.pos[b][1] - xj[1]];
                 let r2 = d[0] * d[0] + d[1] * d[1];
                 if !crate::stages::sph::in_support(k, r2) {
                     continue;
@@ -1193,7 +1316,7 @@ impl CpuFluid {
             .filter(|&i| {
                 self.kind[i] == FluidKind::Fluid
                     && self.is_active(i)
-                    && (self.pos[i][0] - x).abs() <= dist
+                    && (self.pos_from([x, 0.0], i)[0] - x).abs() <= dist
                     && (z0..=z0 + height).contains(&self.pos[i][1])
             })
             .map(|i| self.pos[i][1])
@@ -1241,6 +1364,7 @@ mod tests {
             euler_when_dt_changes: false,
             shifting: None,
             damping: DampingZones::default(),
+            periodic: Periodic::NONE,
         };
         let mut seed = 12345u64;
         let mut rnd = move || {
@@ -1371,6 +1495,7 @@ mod tests {
             euler_when_dt_changes: false,
             shifting: None,
             damping: DampingZones::default(),
+            periodic: Periodic::NONE,
         };
         let mut f = CpuFluid::new(set, vec![FluidKind::Fluid], vec![[0.5, 0.9]], vec![1000.0], vec![1e-3]);
         let dt = 0.2 * (1.5 * dp / g).sqrt().min(1.5 * dp / 20.0);

@@ -124,6 +124,7 @@ fn dam_break(n: usize, integrator: Integrator, shifting: bool) -> (FluidSettings
             tfs: 1.5,
         }),
         damping: Default::default(),
+        periodic: Default::default(),
     };
     let (mut kind, mut pos) = (Vec::new(), Vec::new());
     for iz in 0..nz {

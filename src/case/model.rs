@@ -767,6 +767,11 @@ pub struct FluidSetup {
     pub motion: Vec<super::motion::MotionObject>,
     /// Damping zones (DualSPHysics `<special><damping>`; empty without).
     pub damping: crate::stages::sph::DampingZones,
+    /// Periodic axes (x, z): DualSPHysics' `XPeriodicIncZ` / `XPeriodicIncY`
+    /// make x periodic, `ZPeriodicIncX` / `ZPeriodicIncY` z, with zero
+    /// increments. The period along such an axis is the particles' extent
+    /// plus dp (their bounds moved out by dp/2), as DualSPHysics takes it.
+    pub periodic: [bool; 2],
 }
 
 /// `<parameters><simulationdomain>` (DualSPHysics): each bound of the

@@ -945,6 +945,8 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         }
     };
     let mut map: BTreeMap<&str, (&Element, &str)> = BTreeMap::new();
+    // Periodic boundaries: (element, axis) of each XPeriodicInc*/ZPeriodicInc* key.
+    let mut periodic_keys: Vec<(&Element, usize)> = Vec::new();
     let keys: Vec<&str> = ["TimeMax", "TimeOut", "DtSafety", "Dt"]
         .into_iter()
         .chain(super::fluid::SPH_KEYS)
@@ -953,10 +955,8 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         cx.check(p, &["key", "value", "auto"], &[])?;
         let key = cx.req_str(p, "key")?;
         if key.contains("Periodic") {
-            return Err(cx.err(
-                p,
-                format!("{key}: periodic boundaries are not offered here: close the domain with walls (<setmkbound>)"),
-            ));
+            periodic_keys.push(parse_periodic_key(&cx, p, key)?);
+            continue;
         }
         if !keys.contains(&key) {
             return Err(cx.err(p, format!("unknown parameter key '{key}' (expected one of: {})", keys.join(", "))));
@@ -1088,7 +1088,21 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                 super::motion::parse_motion(&cx, m, &bound_mks, &fluid_mks)?
             }
         };
+        let mut periodic = [false; 2];
+        for &(el, axis) in &periodic_keys {
+            if !no_solid {
+                return Err(cx.err(
+                    el,
+                    format!(
+                        "{}: periodic boundaries with an LPM solid are not offered: the solid's bonds and contacts do not wrap (periodic boundaries are for fluid-only cases)",
+                        cx.attr(el, "key").unwrap_or_default()
+                    ),
+                ));
+            }
+            periodic[axis] = true;
+        }
         Some(FluidSetup {
+            periodic,
             motion,
             constants: fluid_constants,
             options,
@@ -1102,6 +1116,15 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             return Err(cx.err(
                 m,
                 "<motion> moves boundaries of a fluid, but the geometry draws no fluid (<setmkfluid>)".into(),
+            ));
+        }
+        if let Some(&(el, _)) = periodic_keys.first() {
+            return Err(cx.err(
+                el,
+                format!(
+                    "{}: periodic boundaries apply to the fluid, but the geometry draws no fluid (<setmkfluid>)",
+                    cx.attr(el, "key").unwrap_or_default()
+                ),
             ));
         }
         if let Some(e) = sph_given.first().copied().or(constants_el) {
@@ -1477,9 +1500,11 @@ mod tests {
     /// DualSPHysics 5 parameters that a file carries: Boundary 1 (DBC),
     /// SlipMode (mDBC only: a warning), MinFluidStop (PartsOutMax = 1 -
     /// MinFluidStop), WrnPartsOut, PosDouble, and IncZ, which gives the
-    /// domain as `<posmax z="default + IncZ*100%">` does; mDBC, periodic
-    /// keys, IncZ with `<simulationdomain>` and MinFluidStop with
-    /// PartsOutMax are refused.
+    /// domain as `<posmax z="default + IncZ*100%">` does; the periodic keys
+    /// XPeriodicIncY/Z and ZPeriodicIncX/Y with zero increments make x or z
+    /// periodic; mDBC, other increments, Y or unknown periodic keys, IncZ
+    /// with `<simulationdomain>` and MinFluidStop with PartsOutMax are
+    /// refused.
     #[test]
     fn dualsphysics_5_parameters_are_read() {
         const DS: &str = include_str!("../../xml_cases/dam_break/DamBreakDS_Def.xml");
@@ -1495,6 +1520,21 @@ mod tests {
         let keys = r#"<parameter key="Boundary" value="1" /><parameter key="SlipMode" value="1" /><parameter key="MinFluidStop" value="0.02" /><parameter key="WrnPartsOut" value="1" /><parameter key="PosDouble" value="0" /><parameter key="IncZ" value="0.5" />"#;
         let c = parse_case(&with(keys, false), "ds.xml", Path::new("."), &[]).unwrap();
         let f = c.fluid.as_ref().unwrap();
+        assert_eq!(f.periodic, [false; 2], "not periodic without the keys");
+        for (keys, want) in [
+            (
+                r#"<parameter key="XPeriodicIncY" value="0" /><parameter key="XPeriodicIncZ" value="0" />"#,
+                [true, false],
+            ),
+            (r#"<parameter key="ZPeriodicIncX" value="0" />"#, [false, true]),
+            (
+                r#"<parameter key="XPeriodicIncZ" value="0" /><parameter key="ZPeriodicIncY" value="0" />"#,
+                [true, true],
+            ),
+        ] {
+            let p = parse_case(&with(keys, true), "ds.xml", Path::new("."), &[]).unwrap();
+            assert_eq!(p.fluid.unwrap().periodic, want, "{keys}");
+        }
         assert!((f.options.parts_out_max - 0.98).abs() < 1e-15, "{}", f.options.parts_out_max);
         let with_sd = parse_case(&with("", true), "ds.xml", Path::new("."), &[]).unwrap();
         let (a, b) = (f.simulation_domain.unwrap(), with_sd.fluid.unwrap().simulation_domain.unwrap());
@@ -1514,9 +1554,24 @@ mod tests {
                 "modified DBC (mDBC) is not offered here",
             ),
             (
-                r#"<parameter key="XPeriodicIncZ" value="0" />"#,
+                r#"<parameter key="XPeriodicIncZ" value="0.1" />"#,
                 true,
-                "periodic boundaries are not offered here",
+                "XPeriodicIncZ = 0.1: only a zero increment is offered",
+            ),
+            (
+                r#"<parameter key="YPeriodicIncX" value="0" />"#,
+                true,
+                "YPeriodicIncX: periodic in y cannot be used in 2D",
+            ),
+            (
+                r#"<parameter key="XYPeriodic" value="1" />"#,
+                true,
+                "unknown periodic key 'XYPeriodic'",
+            ),
+            (
+                r#"<parameter key="ZPeriodicIncX" value="zero" />"#,
+                true,
+                "attribute 'value' = 'zero' is not a number",
             ),
             (r#"<parameter key="IncZ" value="0.5" />"#, true, "IncZ with <simulationdomain>"),
             (r#"<parameter key="IncZ" value="-1" />"#, false, "IncZ = -1 must not be negative"),
@@ -1649,6 +1704,39 @@ fn transform_op(cx: &Ctx, c: &Element, m: &Transform2, saved: &mut Vec<Transform
         _ => return Ok(None),
     };
     Ok(Some(m.then_apply(&op)))
+}
+
+/// A DualSPHysics periodic key (`<parameter key="XPeriodicIncZ"
+/// value="0"/>`): the axis it makes periodic (0 x, 1 z). The increments
+/// (the shift of the other coordinate on crossing) must be zero; Y keys
+/// are refused in 2D, as DualSPHysics refuses them, and any other key
+/// with "Periodic" in it is unknown.
+fn parse_periodic_key<'e>(cx: &Ctx, p: &'e Element, key: &str) -> R<(&'e Element, usize)> {
+    let axis = match key {
+        "XPeriodicIncY" | "XPeriodicIncZ" => 0,
+        "ZPeriodicIncX" | "ZPeriodicIncY" => 1,
+        "YPeriodicIncX" | "YPeriodicIncZ" => {
+            return Err(cx.err(
+                p,
+                format!("{key}: periodic in y cannot be used in 2D (the cases lie in the x-z plane; DualSPHysics refuses it too): use XPeriodicIncZ or ZPeriodicIncX"),
+            ))
+        }
+        _ => {
+            return Err(cx.err(
+                p,
+                format!("unknown periodic key '{key}' (expected XPeriodicIncY, XPeriodicIncZ, ZPeriodicIncX or ZPeriodicIncY)"),
+            ))
+        }
+    };
+    let v = cx.req_str(p, "value")?;
+    let inc = cx.num(p, "value", v)?;
+    if inc != 0.0 {
+        return Err(cx.err(
+            p,
+            format!("{key} = {inc}: only a zero increment is offered (a straight period; the shifted, inclined periodicity is not)"),
+        ));
+    }
+    Ok((p, axis))
 }
 
 /// `<simulationdomain>` (DualSPHysics): `<posmin>` and `<posmax>` with `x`,

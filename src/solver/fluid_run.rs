@@ -6,6 +6,7 @@
 
 use super::run::BackendChoice;
 use super::run::{process_cpu_seconds, RunOptions, RunSummary};
+use crate::backend::cpu_fluid::{periodic_cells, MIN_PERIODIC_CELLS};
 use crate::backend::cpu_fluid::{CpuFluid, FluidKind, FluidSettings};
 use crate::backend::fluid::{FluidBackend, FluidState};
 use crate::backend::gpu::fluid::GpuFluid;
@@ -14,7 +15,7 @@ use crate::case::{Case, FluidSetup};
 use crate::io::restart::{FluidLoop, Restart};
 use crate::io::vtk::{write_pvd, write_vtu, Field};
 use crate::model::walls::CaseParticles;
-use crate::stages::sph::{Kernel, SphConstants, Tait};
+use crate::stages::sph::{Kernel, Periodic, SphConstants, Tait};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -36,8 +37,14 @@ pub struct FluidResolved {
     /// Smallest time step allowed \[s\].
     pub dt_min: f64,
     /// The box outside which fluid particles are excluded (x, z): pointmin
-    /// .. pointmax, or the case's `<simulationdomain>`.
+    /// .. pointmax, or the case's `<simulationdomain>`; along a periodic
+    /// axis the period.
     pub domain: ([f64; 2], [f64; 2]),
+    /// Periodic boundaries: along a periodic axis the period is the
+    /// particles' extent (fluid, walls) plus dp, their bounds moved out by
+    /// dp/2, as DualSPHysics takes it (a `<simulationdomain>` bound of
+    /// that axis does not apply, as there).
+    pub periodic: Periodic,
 }
 
 /// h, c0 and hswl of a case's fluid (DualSPHysics rules); `Err` when the speed
@@ -88,6 +95,25 @@ pub fn resolve(case: &Case, f: &FluidSetup, all: &CaseParticles) -> Result<Fluid
             (a, b)
         }
     };
+    let mut domain = domain;
+    let mut periodic = Periodic::NONE;
+    for d in (0..2).filter(|&d| f.periodic[d]) {
+        let (lo, hi) = every().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p[d]), b.max(p[d])));
+        let (lo, hi) = (lo - 0.5 * dp, hi + 0.5 * dp);
+        (domain.0[d], domain.1[d]) = (lo, hi);
+        periodic.origin[d] = lo;
+        periodic.length[d] = hi - lo;
+        let cells = periodic_cells(hi - lo, 2.0 * h);
+        if cells < MIN_PERIODIC_CELLS {
+            let (axis, key) = if d == 0 { ("x", "XPeriodicInc") } else { ("z", "ZPeriodicInc") };
+            return Err(format!(
+                "{}: <parameter key=\"{key}...\">: the period along {axis} ({:.4e} m, the particles' extent plus dp) holds {cells} cells of 2h = {:.4e} m; a period needs at least {MIN_PERIODIC_CELLS} (lengthen it or refine dp)",
+                case.file,
+                hi - lo,
+                2.0 * h
+            ));
+        }
+    }
     let outside = every()
         .filter(|p| !(p[0] >= domain.0[0] && p[0] <= domain.1[0] && p[1] >= domain.0[1] && p[1] <= domain.1[1]))
         .count();
@@ -110,15 +136,20 @@ pub fn resolve(case: &Case, f: &FluidSetup, all: &CaseParticles) -> Result<Fluid
         z_top,
         dt_min: f.options.dt_min.unwrap_or(f.options.coef_dt_min * h / c0),
         domain,
+        periodic,
     })
 }
 
 /// Builds the CPU fluid: fluid particles, wall particles (DBC) and, in a
 /// coupled case, the solid's particles as moving dummies, all at the
 /// hydrostatic density of their depth below the initial free surface.
+/// The hydrostatic density (and the hydrostatic part of Fourtakas'
+/// diffusion) takes gravity's downward z component, as DualSPHysics'
+/// does: a body force along x (a channel driven by `gravity x`) leaves
+/// the fluid at rho0.
 pub fn build(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidResolved) -> CpuFluid {
     let dp = case.dp;
-    let g = (case.gravity[0].powi(2) + case.gravity[1].powi(2)).sqrt();
+    let g = -case.gravity[1];
     let eos = Tait::new(f.constants.rhop0, f.constants.gamma, r.c0);
     let set = FluidSettings {
         sph: SphConstants {
@@ -140,6 +171,7 @@ pub fn build(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidResolved
         euler_when_dt_changes: !all.solid.is_empty(),
         shifting: f.options.shifting,
         damping: f.damping,
+        periodic: r.periodic,
     };
     let n = all.fluid.len() + all.walls.len() + all.solid.len();
     let mut kind = Vec::with_capacity(n);
@@ -888,6 +920,16 @@ pub fn log_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidReso
     );
     if let Some(dt) = f.options.dt_fixed {
         log::info!("fixed time step: DtFixed = {dt:e} s at every step (no CFL condition, no DtMin check)");
+    }
+    for d in (0..2).filter(|&d| r.periodic.along(d)) {
+        let l = r.periodic.length[d];
+        log::info!(
+            "periodic along {}: period {} .. {} m ({l} m, {} cells of at least 2h)",
+            ["x", "z"][d],
+            r.periodic.origin[d],
+            r.periodic.origin[d] + l,
+            periodic_cells(l, 2.0 * r.h)
+        );
     }
     if let Some(s) = f.options.shifting {
         log::info!("particle shifting: {:?}, ShiftCoef {}, ShiftTFS {}", s.mode, s.coef, s.tfs);

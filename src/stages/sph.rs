@@ -290,7 +290,7 @@ pub struct SphConstants {
     pub visco_bound_factor: f64,
     /// Density diffusion.
     pub diffusion: DensityDiffusion,
-    /// |g| for the hydrostatic correction of Fourtakas' diffusion.
+    /// Gravity's downward z component (-g_z) for the hydrostatic correction of Fourtakas' diffusion.
     pub g: f64,
 }
 
@@ -603,9 +603,101 @@ impl DampingZones {
     }
 }
 
+/// Periodic boundaries (DualSPHysics `XPeriodicIncZ`, `ZPeriodicIncX`
+/// with zero increments): along a periodic axis a particle that leaves
+/// the period at one end comes back at the other, and the pairs see each
+/// other through the nearest image (the minimum-image convention, sound
+/// while the period is longer than twice the support: the backends ask
+/// for three cells of 2h). Both axes may be periodic.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Periodic {
+    /// Lower end of the period along x and z \[m\].
+    pub origin: [f64; 2],
+    /// Length of the period along x and z \[m\] (0: not periodic).
+    pub length: [f64; 2],
+}
+
+impl Periodic {
+    /// Not periodic along any axis (the default).
+    pub const NONE: Periodic = Periodic {
+        origin: [0.0; 2],
+        length: [0.0; 2],
+    };
+
+    /// True when some axis is periodic.
+    #[inline]
+    pub fn any(&self) -> bool {
+        self.length[0] > 0.0 || self.length[1] > 0.0
+    }
+
+    /// True when axis `d` (0 x, 1 z) is periodic.
+    #[inline]
+    pub fn along(&self, d: usize) -> bool {
+        self.length[d] > 0.0
+    }
+
+    /// The image of `b` nearest to `a`: `b` moved by whole periods (`b`
+    /// itself, bit for bit, when no period separates them).
+    #[inline]
+    pub fn image(&self, a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+        let mut p = b;
+        for d in 0..2 {
+            let l = self.length[d];
+            if l > 0.0 {
+                p[d] = b[d] + l * ((a[d] - b[d]) / l).round();
+            }
+        }
+        p
+    }
+
+    /// `pos` brought into the period, [origin, origin + length), along
+    /// the periodic axes (unchanged along the others).
+    #[inline]
+    pub fn wrap(&self, pos: [f64; 2]) -> [f64; 2] {
+        let mut p = pos;
+        for d in 0..2 {
+            let l = self.length[d];
+            if l > 0.0 && !(p[d] >= self.origin[d] && p[d] < self.origin[d] + l) {
+                let w = p[d] - l * ((p[d] - self.origin[d]) / l).floor();
+                // Rounding may land a point just below the start on the end.
+                p[d] = if w >= self.origin[d] + l { self.origin[d] } else { w };
+            }
+        }
+        p
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn periodic_images_and_wrapping() {
+        let p = Periodic {
+            origin: [-1.0, 0.0],
+            length: [2.0, 0.0],
+        };
+        assert!(p.any() && p.along(0) && !p.along(1));
+        // Near each other: the same point, bit for bit.
+        assert_eq!(p.image([0.3, 0.1], [0.2, 5.0]), [0.2, 5.0]);
+        // Across the period's ends: one period away, z untouched.
+        let im = p.image([0.95, 0.0], [-0.95, 7.0]);
+        assert!((im[0] - 1.05).abs() < 1e-15 && im[1] == 7.0);
+        let im = p.image([-0.95, 0.0], [0.95, 7.0]);
+        assert!((im[0] + 1.05).abs() < 1e-15);
+        // Wrapping: inside unchanged, outside by whole periods, never the end.
+        assert_eq!(p.wrap([0.5, 9.0]), [0.5, 9.0]);
+        assert!((p.wrap([1.25, 9.0])[0] + 0.75).abs() < 1e-15);
+        assert!((p.wrap([-5.5, 9.0])[0] - 0.5).abs() < 1e-15);
+        assert_eq!(p.wrap([1.0, 0.0])[0], -1.0);
+        let q = Periodic {
+            origin: [0.0; 2],
+            length: [2.0, 0.0],
+        };
+        assert_eq!(q.wrap([-1e-20, 0.0])[0], 0.0);
+        assert_eq!(Periodic::NONE.wrap([3.0, -4.0]), [3.0, -4.0]);
+        assert_eq!(Periodic::NONE.image([3.0, -4.0], [100.0, 7.0]), [100.0, 7.0]);
+    }
 
     /// Integral of W over the plane, by rings.
     fn integral(k: &Kernel) -> f64 {

@@ -232,3 +232,78 @@ impl Lcg {
         ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     }
 }
+
+/// A Taylor-Green vortex in a doubly periodic square of side `l` [m],
+/// `n` x `n` fluid particles on the lattice ((i + 1/2) dp), no walls:
+/// u = U sin(kx) cos(kz), w = -U cos(kx) sin(kz) with k = 2 pi / l, plus a
+/// uniform `drift` (so the particles cross the period's ends), the density
+/// of the vortex's pressure rho0 U^2 / 4 (cos 2kx + cos 2kz) by the Tait
+/// equation, mass rho0 dp^2, laminar viscosity `nu`, c0 = 10 U (10 |drift|
+/// when U = 0),
+/// Molteni diffusion 0.1, Wendland h = 1.5 dp, CFL 0.2, symplectic.
+/// Returns the settings, kinds, positions, densities, masses, velocities.
+#[allow(clippy::type_complexity)]
+pub fn taylor_green(
+    n: usize,
+    l: f64,
+    u: f64,
+    nu: f64,
+    drift: [f64; 2],
+) -> (
+    lpmsph::backend::cpu_fluid::FluidSettings,
+    Vec<lpmsph::backend::cpu_fluid::FluidKind>,
+    Vec<[f64; 2]>,
+    Vec<f64>,
+    Vec<f64>,
+    Vec<[f64; 2]>,
+) {
+    use lpmsph::backend::cpu_fluid::{FluidKind, FluidSettings, Integrator};
+    use lpmsph::stages::sph::{DensityDiffusion, Kernel, KernelKind, Periodic, SphConstants, Tait, Viscosity};
+    let dp = l / n as f64;
+    let h = 1.5 * dp;
+    // The flow relative to the drift sets the Mach number (Galilean invariance).
+    let c0 = 10.0 * u.max(drift[0].hypot(drift[1]) * (u == 0.0) as u8 as f64);
+    let eos = Tait::new(1000.0, 7.0, c0);
+    let set = FluidSettings {
+        sph: SphConstants {
+            kernel: Kernel::new(KernelKind::Wendland, h, dp),
+            eos,
+            viscosity: Viscosity::LaminarSps(nu),
+            visco_bound_factor: 1.0,
+            diffusion: DensityDiffusion::Molteni(0.1),
+            g: 0.0,
+        },
+        gravity: [0.0, 0.0],
+        cfl: 0.2,
+        dp,
+        domain: ([0.0, 0.0], [l, l]),
+        rho_limits: (700.0, 1300.0),
+        dt_min: 1e-3 * h / c0,
+        dt_fixed: None,
+        integrator: Integrator::Symplectic,
+        euler_when_dt_changes: false,
+        shifting: None,
+        damping: Default::default(),
+        periodic: Periodic {
+            origin: [0.0, 0.0],
+            length: [l, l],
+        },
+    };
+    let k = 2.0 * std::f64::consts::PI / l;
+    let density = |p: f64| 1000.0 * (1.0 + p / eos.b).powf(1.0 / 7.0);
+    let (mut pos, mut rho, mut vel) = (Vec::new(), Vec::new(), Vec::new());
+    for iz in 0..n {
+        for ix in 0..n {
+            let (x, z) = ((ix as f64 + 0.5) * dp, (iz as f64 + 0.5) * dp);
+            pos.push([x, z]);
+            vel.push([
+                drift[0] + u * (k * x).sin() * (k * z).cos(),
+                drift[1] - u * (k * x).cos() * (k * z).sin(),
+            ]);
+            let p = 1000.0 * u * u / 4.0 * ((2.0 * k * x).cos() + (2.0 * k * z).cos());
+            rho.push(density(p));
+        }
+    }
+    let m = vec![1000.0 * dp * dp; n * n];
+    (set, vec![FluidKind::Fluid; n * n], pos, rho, m, vel)
+}

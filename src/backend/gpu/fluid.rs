@@ -143,7 +143,21 @@ impl GpuFluid {
         let c = &set.sph;
         let (lo, hi) = set.domain;
         let size = c.kernel.support();
-        let nxz = [0, 1].map(|d| (((hi[d] - lo[d]) / size).floor() as usize + 1).max(1));
+        let mut nxz = [0, 1].map(|d| (((hi[d] - lo[d]) / size).floor() as usize + 1).max(1));
+        for d in (0..2).filter(|&d| set.periodic.along(d)) {
+            if set.periodic.origin[d] != lo[d] || set.periodic.length[d] != hi[d] - lo[d] {
+                return Err("GpuFluid: a period must span the domain along its axis".into());
+            }
+            nxz[d] = crate::backend::cpu_fluid::periodic_cells(set.periodic.length[d], size);
+            if nxz[d] < crate::backend::cpu_fluid::MIN_PERIODIC_CELLS {
+                return Err(format!(
+                    "a period of {} m holds {} cells of 2h = {size} m; a period needs at least {}",
+                    set.periodic.length[d],
+                    nxz[d],
+                    crate::backend::cpu_fluid::MIN_PERIODIC_CELLS
+                ));
+            }
+        }
         let ncells = nxz[0] * nxz[1];
         let lim = &ctx.limits;
         let max_bind = lim.max_storage_buffer_binding_size as u64;
@@ -215,8 +229,7 @@ impl GpuFluid {
             },
             damp_n: set.damping.zones().len() as u32,
             dt_fixed: set.dt_fixed.map_or(0.0, |d| d as f32),
-            damp_pad1: 0,
-            damp_pad2: 0,
+            peri: set.periodic.length.map(|l| l as f32),
             damp: damping_rows(&set.damping, lo),
         };
 

@@ -294,10 +294,9 @@ pub struct FluidParams {
     pub damp_n: u32,
     /// DualSPHysics' `DtFixed` \[s\]: the dt of every step (0: the CFL step).
     pub dt_fixed: f32,
-    /// Padding to the 16-byte alignment of `damp`.
-    pub damp_pad1: u32,
-    /// Padding.
-    pub damp_pad2: u32,
+    /// Period along x and z \[m\] (0: not periodic): the period starts at
+    /// the domain origin and spans the domain along that axis.
+    pub peri: [f32; 2],
     /// Zone k: `damp[2k]` = (normal x, normal z, depth of the position
     /// origin past the zone's start \[m\], dist \[m\]), `damp[2k + 1]` =
     /// (overlimit \[m\], redumax \[1/s\], factor x, factor z).
