@@ -347,3 +347,17 @@ fn restart_refuses_what_it_cannot_continue() {
     let e = one_line_error(&solver(&fresh, &["--restart"]));
     assert!(e.contains("restart file version 1, this build reads version 3"), "{e}");
 }
+
+/// A periodic run (the Poiseuille channel of xml_cases/poiseuille, periodic
+/// along x, at dp = L/20) continues bit for bit: the period comes from the
+/// case, the wrapped positions from the checkpoint.
+#[test]
+fn restart_continues_a_periodic_run_bit_for_bit() {
+    cpu_continues_bit_for_bit(
+        "xml_cases/poiseuille/Poiseuille_Def.xml",
+        "restart_periodic",
+        &[("dp0", "5e-5")],
+        "0.05",
+        "0.1",
+    );
+}
