@@ -818,7 +818,7 @@ fn shifting_evens_out_the_dam_break_particles_and_keeps_its_front() {
 /// through plates 0.6-0.7 dp further apart, and the error falls with dp
 /// (docs/VALIDATION.md, with L/80). Asserted:
 /// - the steady centre velocity within 15 % of F L^2 / (8 nu) at L/20 and
-///   within 8.5 % at L/40 (measured +13.2 %, +7.4 %), ahead of it, the
+///   within 8.5 % at L/40 (measured +13.1 %, +7.4 %), ahead of it, the
 ///   error at L/40 below 0.65 of that at L/20;
 /// - the steady profile at z = L/8 ... 7L/8 within 12 % of the parabola
 ///   at L/40 away from the walls (z in [L/4, 3L/4]) and symmetric about the

@@ -407,6 +407,26 @@ fn interaction_laminar_sps() {
     );
 }
 
+/// Laminar viscosity without SPS (DualSPHysics 5.4's ViscoTreatment 3):
+/// the laminar pair term, no SPS stage; the mutant (artificial viscosity
+/// instead) is far outside the tolerance, so the test sees the term.
+#[test]
+fn interaction_laminar_without_sps() {
+    one_interaction(
+        "wendland+laminar+fourtakas",
+        KernelKind::Wendland,
+        Viscosity::Laminar(1e-2),
+        DensityDiffusion::Fourtakas(0.1),
+        false,
+        |m| {
+            m.set.sph.viscosity = Viscosity::Artificial(0.0);
+            false
+        },
+        &[0, 1],
+        TOL,
+    );
+}
+
 /// Largest position difference (in dp) and relative density difference
 /// over the particles active on both, and whether the exclusions agree.
 fn compare_states(s: &Scene, c: &FluidState, g: &FluidState) -> (f64, f64) {

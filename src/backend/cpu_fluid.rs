@@ -235,6 +235,7 @@ impl Cells {
         }
     }
 
+    #[inline(always)]
     fn cell_xy(&self, p: [f64; 2]) -> Option<(usize, usize)> {
         let x = (p[0] - self.origin[0]) / self.size[0];
         let z = (p[1] - self.origin[1]) / self.size[1];
@@ -254,13 +255,43 @@ impl Cells {
         counting_sort(&cell, self.n[0] * self.n[1], &mut self.start, &mut self.order);
     }
 
-    /// Calls `f(j)` for every particle in the 3 x 3 cells around `p`.
+    /// Calls `f(j)` for every particle in the 3 x 3 cells around `p` of a
+    /// grid without periodic axes.
     #[inline]
     fn for_near(&self, p: [f64; 2], mut f: impl FnMut(usize)) {
         let Some((cx, cz)) = self.cell_xy(p) else { return };
+        for z in cz.saturating_sub(1)..=(cz + 1).min(self.n[1] - 1) {
+            let row = z * self.n[0];
+            let (x0, x1) = (cx.saturating_sub(1), (cx + 1).min(self.n[0] - 1));
+            let (a, b) = (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize);
+            for &j in &self.order[a..b] {
+                f(j as usize);
+            }
+        }
+    }
+
+    /// [`Self::for_in_support`] with periodic boundaries: the test on the
+    /// nearest image of each neighbour.
+    #[inline]
+    fn for_in_support_periodic(&self, pos: &[[f64; 2]], p: [f64; 2], mut f: impl FnMut(usize)) {
+        let Some((cx, cz)) = self.cell_xy(p) else { return };
+        self.for_near_periodic(cx, cz, |j| {
+            let pj = self.periodic.image(p, pos[j]);
+            let d = [p[0] - pj[0], p[1] - pj[1]];
+            if d[0] * d[0] + d[1] * d[1] < self.reach2 {
+                f(j);
+            }
+        });
+    }
+
+    /// [`Self::for_near`] around cell (cx, cz) of a grid that wraps along
+    /// its periodic axes: up to three rows (wrapped along a periodic z),
+    /// in each the columns x0..=x1 and, along a periodic x at an end of the
+    /// grid, the column across the period's end; gathered as ranges of
+    /// `order` first, so that `f` has one call site.
+    #[inline]
+    fn for_near_periodic(&self, cx: usize, cz: usize, mut f: impl FnMut(usize)) {
         let [nx, nz] = self.n;
-        // Columns x0..=x1 of each row, and along a periodic x the column
-        // across the period's end.
         let (x0, x1, across) = if !self.periodic.along(0) {
             (cx.saturating_sub(1), (cx + 1).min(nx - 1), None)
         } else if cx == 0 {
@@ -270,26 +301,26 @@ impl Cells {
         } else {
             (cx - 1, cx + 1, None)
         };
-        let mut row = |z: usize| {
+        let (rows, nrows) = if self.periodic.along(1) {
+            ([(cz + nz - 1) % nz, cz, (cz + 1) % nz], 3)
+        } else {
+            let z0 = cz.saturating_sub(1);
+            ([z0, z0 + 1, z0 + 2], (cz + 1).min(nz - 1) + 1 - z0)
+        };
+        let mut ranges = [(0usize, 0usize); 6];
+        let mut n = 0;
+        for &z in &rows[..nrows] {
             let row = z * nx;
-            let (a, b) = (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize);
+            ranges[n] = (self.start[row + x0] as usize, self.start[row + x1 + 1] as usize);
+            n += 1;
+            if let Some(c) = across {
+                ranges[n] = (self.start[row + c] as usize, self.start[row + c + 1] as usize);
+                n += 1;
+            }
+        }
+        for &(a, b) in &ranges[..n] {
             for &j in &self.order[a..b] {
                 f(j as usize);
-            }
-            if let Some(c) = across {
-                let (a, b) = (self.start[row + c] as usize, self.start[row + c + 1] as usize);
-                for &j in &self.order[a..b] {
-                    f(j as usize);
-                }
-            }
-        };
-        if self.periodic.along(1) {
-            for z in [(cz + nz - 1) % nz, cz, (cz + 1) % nz] {
-                row(z);
-            }
-        } else {
-            for z in cz.saturating_sub(1)..=(cz + 1).min(nz - 1) {
-                row(z);
             }
         }
     }
@@ -300,12 +331,17 @@ impl Cells {
     /// gathered. Its margin of 1e-12 on r^2 only lets through pairs that the
     /// pair terms' own support tests (on r^2 or on r) then reject, so they
     /// still decide, bit for bit.
+    ///
+    /// `P`: the grid has periodic axes (then the neighbours' nearest
+    /// images are tested). A constant, so that each caller's closure has
+    /// one call site, in the loop of its own case, and is inlined there.
     #[inline]
-    fn for_in_support(&self, pos: &[[f64; 2]], p: [f64; 2], mut f: impl FnMut(usize)) {
-        let periodic = self.periodic.any();
+    fn for_in_support<const P: bool>(&self, pos: &[[f64; 2]], p: [f64; 2], mut f: impl FnMut(usize)) {
+        if P {
+            return self.for_in_support_periodic(pos, p, f);
+        }
         self.for_near(p, |j| {
-            let pj = if periodic { self.periodic.image(p, pos[j]) } else { pos[j] };
-            let d = [p[0] - pj[0], p[1] - pj[1]];
+            let d = [p[0] - pos[j][0], p[1] - pos[j][1]];
             if d[0] * d[0] + d[1] * d[1] < self.reach2 {
                 f(j);
             }
@@ -543,24 +579,19 @@ impl CpuFluid {
     /// Particle `j` as partner of particle `si`: at its image nearest to
     /// `si` across periodic boundaries, and a solid dummy takes the mass
     /// of the particle it interacts with (paper Eq. 19).
+    /// `P`: the case has periodic boundaries (a constant, so that the pair
+    /// loop of a case without them holds no test for them).
     #[inline(always)]
-    fn partner(&self, j: usize, si: &Side) -> Side {
+    fn partner<const P: bool>(&self, j: usize, si: &Side) -> Side {
         let mut s = self.side(j);
         if self.kind[j] == FluidKind::Solid {
             s.mass = si.mass;
             s.vol = self.partner_vol(j, si.mass);
         }
-        self.seen_from(si.pos, &mut s);
-        s
-    }
-
-    /// Moves `s` to its image nearest to `p` (nothing without periodic
-    /// boundaries).
-    #[inline(always)]
-    fn seen_from(&self, p: [f64; 2], s: &mut Side) {
-        if self.set.periodic.any() {
-            s.pos = self.set.periodic.image(p, s.pos);
+        if P {
+            s.pos = self.set.periodic.image(si.pos, s.pos);
         }
+        s
     }
 
     /// Position of particle `j` seen from `p`: its nearest image across
@@ -589,16 +620,16 @@ impl CpuFluid {
     /// viscosity and, with `tau`, the SPS stresses), its density rate and
     /// its viscous dt term; `None` beyond the support.
     #[inline(always)]
-    fn pair_of(&self, i: usize, si: &Side, j: usize, tau: Option<&[[f64; 3]]>) -> Option<([f64; 2], f64, f64, f64)> {
-        let sj = self.partner(j, si);
+    fn pair_of<const P: bool>(&self, i: usize, si: &Side, j: usize, tau: Option<&[[f64; 3]]>) -> Option<([f64; 2], f64, f64, f64)> {
+        let sj = self.partner::<P>(j, si);
         let t = pair(&self.set.sph, si, &sj, true, self.kind[j] == FluidKind::Fluid)?;
         Some(self.with_sps(i, si, j, &sj, t, tau))
     }
 
     /// [`Self::pair_of`] for a listed neighbour `j` with its kernel factor `f`.
     #[inline(always)]
-    fn listed_pair_of(&self, i: usize, si: &Side, j: usize, f: f64, tau: Option<&[[f64; 3]]>) -> ([f64; 2], f64, f64, f64) {
-        let sj = self.partner(j, si);
+    fn listed_pair_of<const P: bool>(&self, i: usize, si: &Side, j: usize, f: f64, tau: Option<&[[f64; 3]]>) -> ([f64; 2], f64, f64, f64) {
+        let sj = self.partner::<P>(j, si);
         let t = pair_terms(&self.set.sph, si, &sj, true, self.kind[j] == FluidKind::Fluid, f);
         self.with_sps(i, si, j, &sj, t, tau)
     }
@@ -635,7 +666,7 @@ impl CpuFluid {
     /// `i` that the pair terms take, with their F, in `near_j` and `near_f`
     /// and returns their count ([`NearList::NONE`] when they do not fit, or
     /// for a particle without SPS stress).
-    fn sps_tau(&self, i: usize, near_j: &mut [u32], near_f: &mut [f64]) -> ([f64; 3], u16) {
+    fn sps_tau<const P: bool>(&self, i: usize, near_j: &mut [u32], near_f: &mut [f64]) -> ([f64; 3], u16) {
         if self.kind[i] != FluidKind::Fluid || !self.is_active(i) {
             return ([0.0; 3], NearList::NONE);
         }
@@ -645,11 +676,11 @@ impl CpuFluid {
         let delta = self.set.dp;
         let (pi, vi) = (self.pos[i], self.vel[i]);
         let mut g = [[0.0f64; 2]; 2];
-        self.cells.for_in_support(&self.pos, pi, |j| {
+        self.cells.for_in_support::<P>(&self.pos, pi, |j| {
             if j == i {
                 return;
             }
-            let pj = self.pos_from(pi, j);
+            let pj = if P { self.set.periodic.image(pi, self.pos[j]) } else { self.pos[j] };
             let d = [pi[0] - pj[0], pi[1] - pj[1]];
             let r2 = d[0] * d[0] + d[1] * d[1];
             let r = r2.sqrt();
@@ -684,12 +715,32 @@ impl CpuFluid {
         (tau, if fits { listed as u16 } else { NearList::NONE })
     }
 
+    /// [`Self::forces_of`] for this case's periodicity.
+    #[inline]
+    fn forces_with<const SHIFT: bool>(&self, i: usize, tau: Option<&[[f64; 3]]>) -> ([f64; 2], f64, f64, ShiftSums) {
+        if self.set.periodic.any() {
+            self.forces_of::<SHIFT, true>(i, tau)
+        } else {
+            self.forces_of::<SHIFT, false>(i, tau)
+        }
+    }
+
+    /// [`Self::sps_tau`] for this case's periodicity.
+    #[inline]
+    fn sps_tau_of(&self, i: usize, near_j: &mut [u32], near_f: &mut [f64]) -> ([f64; 3], u16) {
+        if self.set.periodic.any() {
+            self.sps_tau::<true>(i, near_j, near_f)
+        } else {
+            self.sps_tau::<false>(i, near_j, near_f)
+        }
+    }
+
     /// Acceleration, density rate and viscous dt term of particle `i` from
     /// its neighbours (`tau`: the SPS stresses, with laminar+SPS viscosity),
     /// with its shifting sums when `SHIFT` (fluid particles only; a case
     /// without shifting runs the loop without their code).
     #[inline]
-    fn forces_of<const SHIFT: bool>(&self, i: usize, tau: Option<&[[f64; 3]]>) -> ([f64; 2], f64, f64, ShiftSums) {
+    fn forces_of<const SHIFT: bool, const P: bool>(&self, i: usize, tau: Option<&[[f64; 3]]>) -> ([f64; 2], f64, f64, ShiftSums) {
         if !self.is_active(i) {
             return ([0.0; 2], 0.0, 0.0, ShiftSums::default());
         }
@@ -698,12 +749,14 @@ impl CpuFluid {
         let (mut a, mut drho, mut vdt) = ([0.0f64; 2], 0.0f64, 0.0f64);
         if self.kind[i] != FluidKind::Fluid {
             // A boundary or a solid dummy: continuity with the fluid neighbours.
-            self.cells.for_in_support(&self.pos, si.pos, |j| {
+            self.cells.for_in_support::<P>(&self.pos, si.pos, |j| {
                 if j == i || self.kind[j] != FluidKind::Fluid {
                     return;
                 }
                 let mut sj = self.side(j);
-                self.seen_from(si.pos, &mut sj);
+                if P {
+                    sj.pos = self.set.periodic.image(si.pos, sj.pos);
+                }
                 if let Some(t) = pair(c, &si, &sj, false, true) {
                     drho += t.drho;
                 }
@@ -719,7 +772,7 @@ impl CpuFluid {
             if let (true, Some(s)) = (SHIFT, &self.set.shifting) {
                 // The partner's state is on the cache line the pair term read.
                 let mut pj = self.sides[j].0.pos;
-                if self.set.periodic.any() {
+                if P {
                     pj = self.set.periodic.image(si.pos, pj);
                 }
                 let kj = self.kind[j];
@@ -737,12 +790,12 @@ impl CpuFluid {
         match self.near.of(i).filter(|_| tau.is_some()) {
             Some((js, fs)) => {
                 for (&j, &f) in js.iter().zip(fs) {
-                    add(j as usize, self.listed_pair_of(i, &si, j as usize, f, tau));
+                    add(j as usize, self.listed_pair_of::<P>(i, &si, j as usize, f, tau));
                 }
             }
-            None => self.cells.for_in_support(&self.pos, si.pos, |j| {
+            None => self.cells.for_in_support::<P>(&self.pos, si.pos, |j| {
                 if j != i {
-                    if let Some(t) = self.pair_of(i, &si, j, tau) {
+                    if let Some(t) = self.pair_of::<P>(i, &si, j, tau) {
                         add(j, t);
                     }
                 }
@@ -756,16 +809,25 @@ impl CpuFluid {
     /// acceleration the pair gives i (the same pair term as in
     /// [`Self::forces_of`], so the pair conserves momentum).
     fn reaction_of(&self, k: usize, tau: Option<&[[f64; 3]]>) -> [f64; 2] {
+        if self.set.periodic.any() {
+            self.reaction_with::<true>(k, tau)
+        } else {
+            self.reaction_with::<false>(k, tau)
+        }
+    }
+
+    /// [`Self::reaction_of`]; `P`: periodic boundaries.
+    fn reaction_with<const P: bool>(&self, k: usize, tau: Option<&[[f64; 3]]>) -> [f64; 2] {
         let mut f = [0.0f64; 2];
         if self.kind[k] != FluidKind::Solid {
             return f;
         }
-        self.cells.for_in_support(&self.pos, self.pos[k], |i| {
+        self.cells.for_in_support::<P>(&self.pos, self.pos[k], |i| {
             if self.kind[i] != FluidKind::Fluid || !self.is_active(i) {
                 return;
             }
             let si = self.side(i);
-            if let Some((a, ..)) = self.pair_of(i, &si, k, tau) {
+            if let Some((a, ..)) = self.pair_of::<P>(i, &si, k, tau) {
                 f[0] -= si.mass * a[0];
                 f[1] -= si.mass * a[1];
             }
@@ -805,13 +867,13 @@ impl CpuFluid {
                 .zip(near.j.par_chunks_mut(cap).zip(near.f.par_chunks_mut(cap)))
                 .enumerate()
                 .with_min_len(256)
-                .for_each(|(i, ((t, n), (js, fs)))| (*t, *n) = this.sps_tau(i, js, fs));
+                .for_each(|(i, ((t, n), (js, fs)))| (*t, *n) = this.sps_tau_of(i, js, fs));
             tau_searched
                 .par_iter_mut()
                 .zip(len_searched.par_iter_mut())
                 .enumerate()
                 .with_min_len(256)
-                .for_each(|(k, (t, n))| (*t, *n) = this.sps_tau(m + k, &mut [], &mut []));
+                .for_each(|(k, (t, n))| (*t, *n) = this.sps_tau_of(m + k, &mut [], &mut []));
             self.near = near;
         }
         let (mut acc, mut drho, mut vdt, mut shift) = (
@@ -827,13 +889,13 @@ impl CpuFluid {
                 .zip(drho.par_iter_mut().zip(vdt.par_iter_mut().zip(shift.par_iter_mut())))
                 .enumerate()
                 .with_min_len(256)
-                .for_each(|(i, (a, (d, (v, s))))| (*a, *d, *v, *s) = this.forces_of::<true>(i, sps.then_some(&tau[..])));
+                .for_each(|(i, (a, (d, (v, s))))| (*a, *d, *v, *s) = this.forces_with::<true>(i, sps.then_some(&tau[..])));
         } else {
             acc.par_iter_mut()
                 .zip(drho.par_iter_mut().zip(vdt.par_iter_mut()))
                 .enumerate()
                 .with_min_len(256)
-                .for_each(|(i, (a, (d, v)))| (*a, *d, *v, _) = this.forces_of::<false>(i, sps.then_some(&tau[..])));
+                .for_each(|(i, (a, (d, v)))| (*a, *d, *v, _) = this.forces_with::<false>(i, sps.then_some(&tau[..])));
         }
         (self.acc, self.drho, self.visc_dt, self.tau, self.shift) = (acc, drho, vdt, tau, shift);
     }
@@ -1414,7 +1476,7 @@ mod tests {
         let (tau, near) = (f.tau.clone(), std::mem::take(&mut f.near));
         let searched = (0..f.len())
             .map(|i| {
-                let (a, d, v, _) = f.forces_of::<false>(i, Some(&tau));
+                let (a, d, v, _) = f.forces_with::<false>(i, Some(&tau));
                 bits((a, d, v))
             })
             .collect();
@@ -1459,10 +1521,10 @@ mod tests {
         f.interact(true);
         let i = 210; // inside the block
         let (mut js, mut fs) = (vec![0u32; 64], vec![0.0; 64]);
-        let (tau, n) = f.sps_tau(i, &mut js, &mut fs);
+        let (tau, n) = f.sps_tau_of(i, &mut js, &mut fs);
         assert!(n != NearList::NONE && n > 20, "{n}");
         let (mut js, mut fs) = (vec![0u32; 8], vec![0.0; 8]);
-        let (tau_short, n_short) = f.sps_tau(i, &mut js, &mut fs);
+        let (tau_short, n_short) = f.sps_tau_of(i, &mut js, &mut fs);
         assert_eq!((n_short, tau_short), (NearList::NONE, tau));
     }
 

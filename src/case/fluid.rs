@@ -79,7 +79,8 @@ impl FluidConstants {
 pub struct SphOptions {
     /// Kernel (key `Kernel`: 1 / cubic, 2 / wendland; default wendland).
     pub kernel: KernelKind,
-    /// Viscosity (keys `ViscoTreatment`: 1 / artificial, 2 / laminar+sps, and `Visco`).
+    /// Viscosity (keys `ViscoTreatment`: 1 / artificial, 2 / laminar+sps,
+    /// 3 / laminar (DualSPHysics 5.4: without the SPS stresses), and `Visco`).
     pub viscosity: Viscosity,
     /// `ViscoBoundFactor` (default 1).
     pub visco_bound_factor: f64,
@@ -385,9 +386,10 @@ pub(super) fn parse_sph_options<'e>(cx: &Ctx, get: &dyn Fn(&str) -> Option<(&'e 
             return Err(cx.err(el, format!("Visco = {v} must not be negative")));
         }
     }
-    let treatment = choice("ViscoTreatment", &[("1", "artificial"), ("2", "laminar+sps")])?;
+    let treatment = choice("ViscoTreatment", &[("1", "artificial"), ("2", "laminar+sps"), ("3", "laminar")])?;
     o.viscosity = match treatment.map(|t| t.0) {
         Some(1) => Viscosity::LaminarSps(visco.map(|v| v.0).unwrap_or(1e-6)),
+        Some(2) => Viscosity::Laminar(visco.map(|v| v.0).unwrap_or(1e-6)),
         _ => Viscosity::Artificial(visco.map(|v| v.0).unwrap_or(0.01)),
     };
     if let Some((v, el)) = num("ViscoBoundFactor")? {

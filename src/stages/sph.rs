@@ -189,7 +189,7 @@ impl Tait {
 /// 2e-13 and 1e-14 of the value; else as expm1(a ln(1 + x)), which keeps the
 /// digits that (1 + x)^a - 1 would cancel. (The series are far cheaper than
 /// powf, which took a third of a coarse low-c0 case's run.)
-#[inline]
+#[inline(always)]
 pub fn hydrostatic_ratio_minus_one(x: f64, a: f64) -> f64 {
     let ax = x.abs();
     if ax < 1e-3 {
@@ -228,6 +228,11 @@ pub enum Viscosity {
     /// Laminar viscosity plus the SPS (LES) turbulence model (paper Eq. 17),
     /// kinematic viscosity nu \[m^2/s\].
     LaminarSps(f64),
+    /// The laminar part of Eq. 17 alone, without the SPS stresses
+    /// (DualSPHysics 5.4's `ViscoTreatment` 3): for laminar flows, where
+    /// the SPS eddy viscosity (Cs dp)^2 |S| is negligible, at the cost of
+    /// one pass less per interaction. Kinematic viscosity nu \[m^2/s\].
+    Laminar(f64),
 }
 
 /// What one neighbour contributes to particle i (per unit mass for the
@@ -371,9 +376,9 @@ pub fn pair_terms(c: &SphConstants, i: &Side, j: &Side, fluid_i: bool, fluid_j: 
             }
             t.acc = [a * d[0], a * d[1]];
         }
-        Viscosity::LaminarSps(nu) => {
+        Viscosity::LaminarSps(nu) | Viscosity::Laminar(nu) => {
             // Laminar part of Eq. 17 (the SPS part needs the strain rates of
-            // both particles and is added by the backend).
+            // both particles and is added by the backend, with LaminarSps).
             let lam = j.mass * 4.0 * nu * (f * r2) * inv_r2eta2 / (i.rho + j.rho);
             t.acc = [a * d[0] + lam * dv[0], a * d[1] + lam * dv[1]];
         }
@@ -636,15 +641,24 @@ impl Periodic {
         self.length[d] > 0.0
     }
 
-    /// The image of `b` nearest to `a`: `b` moved by whole periods (`b`
-    /// itself, bit for bit, when no period separates them).
+    /// The image of `b` nearest to `a`: `b` moved by one period where
+    /// they lie more than half a period apart (`b` itself, bit for bit,
+    /// otherwise). Exact while the two lie less than 1.5 periods apart,
+    /// as particles kept in the period (and points of the domain) do; two
+    /// comparisons, no division (f64::round is a library call on the
+    /// baseline x86-64 target).
     #[inline]
     pub fn image(&self, a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
         let mut p = b;
         for d in 0..2 {
             let l = self.length[d];
             if l > 0.0 {
-                p[d] = b[d] + l * ((a[d] - b[d]) / l).round();
+                let gap = a[d] - b[d];
+                if gap > 0.5 * l {
+                    p[d] = b[d] + l;
+                } else if gap < -0.5 * l {
+                    p[d] = b[d] - l;
+                }
             }
         }
         p

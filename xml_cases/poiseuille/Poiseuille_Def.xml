@@ -17,7 +17,7 @@
 <case name="Poiseuille">
     <casedef>
         <vars>
-            <var name="tmax" value="1" units_comment="s" />
+            <var name="tmax" value="0.8" units_comment="s: the slowest mode then at 4e-4 of its start" />
             <var name="tout" value="0.05" units_comment="s" />
         </vars>
         <constantsdef>
@@ -82,7 +82,7 @@
             <parameter key="XPeriodicIncZ" value="0" comment="periodic along x, no shift in z" />
             <parameter key="StepAlgorithm" value="2" comment="symplectic" />
             <parameter key="Kernel" value="2" comment="wendland" />
-            <parameter key="ViscoTreatment" value="2" comment="laminar + SPS" />
+            <parameter key="ViscoTreatment" value="3" comment="laminar, without SPS (DualSPHysics 5.4; 2, laminar + SPS, gives the same velocities to 7 digits here, 15 % slower)" />
             <parameter key="Visco" value="1e-6" units_comment="m^2/s: the kinematic viscosity nu" />
             <parameter key="ViscoBoundFactor" value="1" />
             <parameter key="DensityDT" value="2" comment="Fourtakas" />
@@ -91,4 +91,8 @@
             <parameter key="TimeOut" value="${tout}" units_comment="s" />
         </parameters>
     </execution>
+    <validation>
+        <reference name="steady centre velocity" quantity="output" output="Gauges.csv" column="v_0500 vx [m/s]" statistic="mean" over_from="0.75" over_to="0.8" value="1.25e-5" tolerance="0.085" source="F L^2 / (8 nu) (reference.csv, t = inf); the test's band at dp = L/40 (DBC walls slip: the flow runs ahead)" />
+        <reference name="velocity at z = L/4" quantity="output" output="Gauges.csv" column="v_0250 vx [m/s]" statistic="mean" over_from="0.75" over_to="0.8" value="9.375e-6" tolerance="0.12" source="F z (L - z) / (2 nu) at z = L/4 (reference.csv, t = inf)" />
+    </validation>
 </case>

@@ -179,7 +179,7 @@ impl GpuFluid {
         let e = &c.eos;
         let (visc, visco) = match c.viscosity {
             Viscosity::Artificial(a) => (0, a),
-            Viscosity::LaminarSps(nu) => (1, nu),
+            Viscosity::LaminarSps(nu) | Viscosity::Laminar(nu) => (1, nu),
         };
         let (diff, delta) = match c.diffusion {
             DensityDiffusion::None => (0, 0.0),
