@@ -180,7 +180,7 @@ fn kernel_f(r: f32) -> f32 {
 // (z0 + k) % nz for k < nrows, and in each row the contiguous range of
 // cells x0..=x1 and, along a periodic x at an end of the grid, the column
 // xa across the period's end (NONE otherwise): a kernel walks segment 0
-// (x0..=x1) and then segment 1 (xa) of each row.
+// (x0..=x1) and then segment 1 (xa) of each row (stencil_cells).
 // CPU twin: Cells::for_near in CpuFluid.
 struct Stencil {
     x0: u32,
@@ -209,6 +209,21 @@ fn stencil(c: u32) -> Stencil {
         s.nrows = min(cz + 1u, fp.nz - 1u) + 1u - s.z0;
     }
     return s;
+}
+
+// Cells c.x .. c.y (end exclusive) of segment q of stencil s: row q / 2
+// (wrapped along a periodic z), and q % 2: 0 the columns x0..=x1, 1 the
+// column across a periodic end (an empty range where there is none). A
+// kernel walks order[start[c.x] .. start[c.y]] for q < 2 nrows.
+fn stencil_cells(s: Stencil, q: u32) -> vec2<u32> {
+    let row = ((s.z0 + q / 2u) % fp.nz) * fp.nx;
+    if (q % 2u == 0u) {
+        return vec2<u32>(row + s.x0, row + s.x1 + 1u);
+    }
+    if (s.xa == NONE) {
+        return vec2<u32>(0u, 0u);
+    }
+    return vec2<u32>(row + s.xa, row + s.xa + 1u);
 }
 
 // r_i - r_j = d to the nearest image of j across periodic boundaries.

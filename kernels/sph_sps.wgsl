@@ -32,15 +32,9 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         let st = stencil(ci);
         // Each row of the stencil in two segments (see Stencil).
         for (var q = 0u; q < 2u * st.nrows; q++) {
-            let row = ((st.z0 + q / 2u) % fp.nz) * fp.nx;
-            var kr = vec2<u32>(start[row + st.x0], start[row + st.x1 + 1u]);
-            if (q % 2u == 1u) {
-                if (st.xa == NONE) {
-                    continue;
-                }
-                kr = vec2<u32>(start[row + st.xa], start[row + st.xa + 1u]);
-            }
-            for (var k = kr.x; k < kr.y; k++) {
+            let c = stencil_cells(st, q);
+            let kb = start[c.y];
+            for (var k = start[c.x]; k < kb; k++) {
                 let j = order[k];
                 if (j == i) {
                     continue;
