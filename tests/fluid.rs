@@ -808,6 +808,92 @@ fn shifting_evens_out_the_dam_break_particles_and_keeps_its_front() {
     assert!(worst < 0.02, "shifting moves the front by {:.2} %", 100.0 * worst);
 }
 
+/// What a run of a channel between plates (`xml_cases/poiseuille`) gives
+/// against its reference: the relative errors of the steady centre
+/// velocity, of the steady profile over [L/4, 3L/4], of the rise
+/// v(L/2, t) / v(L/2, 0.8 s) against the reference's v(L/2, t) / v(L/2, inf)
+/// at t = 0.1-0.5 s (the worst of each), and the last gauge row.
+struct ChannelRun {
+    centre: f64,
+    profile: f64,
+    rise: f64,
+    last: Vec<f64>,
+}
+
+/// Runs the channel `case` (gauges v_0125 ... v_0875 at z = L/8 ... 7L/8
+/// and v_edge on the period's end) at dp = L/n to t = 0.8 s on 2 threads
+/// against `reference` (rows t, z, vx; t = inf the steady profile);
+/// asserts no particle excluded, the gauges to 0.8 s and the velocity on
+/// the period's end the mid-period one's, and prints what it measured.
+fn channel(case: &str, label: &str, reference: &[Vec<f64>], n: u32) -> ChannelRun {
+    let l = 1e-3;
+    let at = |t: f64, z: f64| {
+        reference
+            .iter()
+            .find(|r| (r[0] == t || (r[0] - t).abs() < 1e-9) && (r[1] - z).abs() < 1e-12)
+            .map(|r| r[2])
+            .unwrap_or_else(|| panic!("{label}: no reference at t = {t}, z = {z}"))
+    };
+    let t0 = std::time::Instant::now();
+    let d = pipeline(
+        case,
+        &format!("{label}_{n}"),
+        &[("dp0", &format!("{:e}", l / n as f64)), ("tmax", "0.8")],
+        &["--threads", "2"],
+    );
+    let wall = t0.elapsed().as_secs_f64();
+    let summary = std::fs::read_to_string(d.join("Run.summary")).unwrap();
+    assert!(summary.contains("excluded 0 "), "{label} L/{n}: no particle excluded: {summary}");
+    let g = csv(&d.join("Gauges.csv"));
+    let last = g.last().unwrap().clone();
+    assert!((last[0] - 0.8).abs() < 0.011, "{label} L/{n}: gauges to 0.8 s, last {}", last[0]);
+    // Columns: time, then vx, vz of v_0125 ... v_0875, v_edge.
+    let vx = |row: &[f64], k: usize| row[1 + 2 * k];
+    let vc = vx(&last, 3);
+    let vc_ref = at(f64::INFINITY, 0.5 * l);
+    let centre = vc / vc_ref - 1.0;
+    let mut profile = 0.0f64;
+    for k in 0..7 {
+        let z = 0.125 * (k + 1) as f64 * l;
+        let v = at(f64::INFINITY, z);
+        let err = vx(&last, k) / v - 1.0;
+        if (0.25 * l - 1e-12..=0.75 * l + 1e-12).contains(&z) {
+            profile = profile.max(err.abs());
+        }
+        println!(
+            "{label} L/{n}: z = {:.3} L: vx {:.5e} m/s against {v:.5e} ({:+.2} %)",
+            z / l,
+            vx(&last, k),
+            100.0 * err
+        );
+    }
+    let edge = (vx(&last, 7) / vc - 1.0).abs();
+    assert!(edge < 1e-6, "{label} L/{n}: the velocity on the period's end differs by {edge:.1e}");
+    let mut rise = 0.0f64;
+    for t in [0.1, 0.2, 0.3, 0.5] {
+        let row = g.iter().find(|r| (r[0] - t).abs() < 0.004).unwrap();
+        let (got, want) = (vx(row, 3) / vc, at(t, 0.5 * l) / vc_ref);
+        println!(
+            "{label} L/{n}: t = {t} s: v(L/2) / v(L/2, 0.8 s) {got:.4} against {want:.4} ({:+.2} %)",
+            100.0 * (got / want - 1.0)
+        );
+        rise = rise.max((got / want - 1.0).abs());
+    }
+    println!(
+        "{label} L/{n}: centre {vc:.5e} m/s against {vc_ref:.5e} ({:+.2} %), profile in [L/4, 3L/4] within {:.2} %, rise within {:.2} %, period's end within {edge:.1e}; {}; {wall:.1} s wall (2 threads)",
+        100.0 * centre,
+        100.0 * profile,
+        100.0 * rise,
+        summary.lines().filter(|l| l.starts_with("steps") || l.starts_with("particles")).collect::<Vec<_>>().join(", ")
+    );
+    ChannelRun {
+        centre,
+        profile,
+        rise,
+        last,
+    }
+}
+
 /// Poiseuille flow between plates L = 1 mm apart, periodic along x
 /// (`xml_cases/poiseuille`, DualSPHysics' `XPeriodicIncZ`), driven from
 /// rest by a body force F along x, laminar viscosity nu = 1e-6 m^2/s,
@@ -829,79 +915,79 @@ fn shifting_evens_out_the_dam_break_particles_and_keeps_its_front() {
 ///   across it) the mid-period one's; no particle excluded.
 #[test]
 fn poiseuille_flow_between_periodic_plates_follows_morris() {
-    let (l, vmax) = (1e-3, 1e-4 * 1e-6 / (8.0 * 1e-6));
     let reference = csv(&root().join("xml_cases/poiseuille/reference.csv"));
-    let steady: Vec<(f64, f64)> = reference.iter().filter(|r| r[0].is_infinite()).map(|r| (r[1], r[2])).collect();
-    assert_eq!(steady.len(), 7, "the steady profile at 7 heights");
-    let centre_at = |t: f64| {
-        reference
-            .iter()
-            .find(|r| (r[0] - t).abs() < 1e-9 && (r[1] - 0.5 * l).abs() < 1e-12)
-            .map(|r| r[2])
-            .unwrap()
-    };
-    // (centre error, worst profile error in [L/4, 3L/4], worst rise error)
-    let run = |n: u32| -> (f64, f64, f64) {
-        let t0 = std::time::Instant::now();
-        let d = pipeline(
-            "xml_cases/poiseuille/Poiseuille_Def.xml",
-            &format!("poiseuille_{n}"),
-            &[("dp0", &format!("{:e}", l / n as f64)), ("tmax", "0.8")],
-            &["--threads", "2"],
-        );
-        let wall = t0.elapsed().as_secs_f64();
-        let summary = std::fs::read_to_string(d.join("Run.summary")).unwrap();
-        assert!(summary.contains("excluded 0 "), "L/{n}: no particle excluded: {summary}");
-        let g = csv(&d.join("Gauges.csv"));
-        let last = g.last().unwrap();
-        assert!((last[0] - 0.8).abs() < 0.011, "L/{n}: gauges to 0.8 s, last {}", last[0]);
-        // Columns: time, then vx, vz of v_0125 ... v_0875, v_edge.
-        let vx = |row: &[f64], k: usize| row[1 + 2 * k];
-        let vc = vx(last, 3);
-        let centre = vc / vmax - 1.0;
-        let mut profile = 0.0f64;
-        for (k, &(z, v)) in steady.iter().enumerate() {
-            let err = vx(last, k) / v - 1.0;
-            let sym = (vx(last, k) - vx(last, 6 - k)).abs() / vc;
-            assert!(sym < 1e-3, "L/{n}: profile asymmetric at z = {z}: {sym:.2e}");
-            if (0.25 * l - 1e-12..=0.75 * l + 1e-12).contains(&z) {
-                profile = profile.max(err.abs());
-            }
-            println!(
-                "Poiseuille L/{n}: z = {:.3} L: vx {:.5e} m/s against {v:.5e} ({:+.2} %)",
-                z / l,
-                vx(last, k),
-                100.0 * err
-            );
+    let case = "xml_cases/poiseuille/Poiseuille_Def.xml";
+    let (r20, r40) = (
+        channel(case, "Poiseuille", &reference, 20),
+        channel(case, "Poiseuille", &reference, 40),
+    );
+    for (n, r) in [(20, &r20), (40, &r40)] {
+        for k in 0..3 {
+            let sym = (r.last[1 + 2 * k] - r.last[1 + 2 * (6 - k)]).abs() / r.last[7];
+            assert!(sym < 1e-3, "L/{n}: profile asymmetric at z = {}/8 L: {sym:.2e}", k + 1);
         }
-        let edge = (vx(last, 7) / vc - 1.0).abs();
-        assert!(edge < 1e-6, "L/{n}: the velocity on the period's end differs by {edge:.1e}");
-        let mut rise = 0.0f64;
-        for t in [0.1, 0.2, 0.3, 0.5] {
-            let row = g.iter().find(|r| (r[0] - t).abs() < 0.004).unwrap();
-            let err = (vx(row, 3) / vc) / (centre_at(t) / vmax) - 1.0;
-            println!(
-                "Poiseuille L/{n}: t = {t} s: v(L/2) / v(L/2, 0.8 s) {:.4} against {:.4} ({:+.2} %)",
-                vx(row, 3) / vc,
-                centre_at(t) / vmax,
-                100.0 * err
-            );
-            rise = rise.max(err.abs());
-        }
-        println!(
-            "Poiseuille L/{n}: centre {vc:.5e} m/s against F L^2 / (8 nu) = {vmax:.5e} ({:+.2} %), profile in [L/4, 3L/4] within {:.2} %, rise within {:.2} %, period's end within {edge:.1e}; {}; {wall:.1} s wall (2 threads)",
-            100.0 * centre,
-            100.0 * profile,
-            100.0 * rise,
-            summary.lines().filter(|l| l.starts_with("steps") || l.starts_with("particles")).collect::<Vec<_>>().join(", ")
-        );
-        (centre, profile, rise)
-    };
-    let (c20, _, r20) = run(20);
-    let (c40, p40, r40) = run(40);
-    assert!(c20 > 0.0 && c20 < 0.15, "L/20: centre off by {c20}");
-    assert!(c40 > 0.0 && c40 < 0.085, "L/40: centre off by {c40}");
-    assert!(c40 < 0.65 * c20, "the error falls with dp: {c40} at L/40 against {c20} at L/20");
-    assert!(p40 < 0.12, "L/40: profile off by {p40}");
-    assert!(r40 < 0.06 && r40 < r20, "the rise: {r40} at L/40, {r20} at L/20");
+    }
+    assert!(r20.centre > 0.0 && r20.centre < 0.15, "L/20: centre off by {}", r20.centre);
+    assert!(r40.centre > 0.0 && r40.centre < 0.085, "L/40: centre off by {}", r40.centre);
+    assert!(
+        r40.centre < 0.65 * r20.centre,
+        "the error falls with dp: {} at L/40 against {} at L/20",
+        r40.centre,
+        r20.centre
+    );
+    assert!(r40.profile < 0.12, "L/40: profile off by {}", r40.profile);
+    assert!(
+        r40.rise < 0.06 && r40.rise < r20.rise,
+        "the rise: {} at L/40, {} at L/20",
+        r40.rise,
+        r20.rise
+    );
+}
+
+/// Couette flow (`xml_cases/poiseuille/Couette_Def.xml`): the upper plate
+/// slides at U = 1 mm/s along the channel periodic in x, so its particles
+/// leave the period and come back at its other end (1.6 periods by 0.8 s;
+/// a moving wall outside the domain would stop the run), the lower plate
+/// fixed, from rest, against the series solution (`couette_reference.csv`),
+/// at dp = L/20 and L/40. The DBC slip at the two plates cancels at
+/// mid-gap and flattens the line: v = U (z + s) / (L + 2s), s about 0.6 dp.
+/// Asserted: the steady centre velocity within 0.5 % of U/2 at both
+/// (measured -0.08 %, -0.03 %); the profile over [L/4, 3L/4] within 4 %
+/// of U z / L at L/40 (2.8 %) and below 0.65 of the L/20 error (5.4 %);
+/// the slope between z = L/8 and 7L/8 within 4 % of U / L at L/40
+/// (-2.85 %); the rise within 8 % at L/40 (6.3 %) and closer than at L/20;
+/// the velocity on the period's end the mid-period one's; no particle
+/// excluded.
+#[test]
+fn couette_flow_under_a_plate_sliding_across_the_period_follows_the_series() {
+    let reference = csv(&root().join("xml_cases/poiseuille/couette_reference.csv"));
+    let case = "xml_cases/poiseuille/Couette_Def.xml";
+    let (r20, r40) = (channel(case, "Couette", &reference, 20), channel(case, "Couette", &reference, 40));
+    // dv/dz between the gauges at L/8 and 7L/8 against U / L.
+    let (u, l) = (1e-3, 1e-3);
+    let slope = |r: &ChannelRun| (r.last[13] - r.last[1]) / (0.75 * l) / (u / l) - 1.0;
+    println!(
+        "Couette: slope between L/8 and 7L/8 against U / L: {:+.2} % at L/20, {:+.2} % at L/40",
+        100.0 * slope(&r20),
+        100.0 * slope(&r40)
+    );
+    assert!(
+        r20.centre.abs() < 0.005 && r40.centre.abs() < 0.005,
+        "centre: {} and {}",
+        r20.centre,
+        r40.centre
+    );
+    assert!(
+        r40.profile < 0.04 && r40.profile < 0.65 * r20.profile,
+        "profile: {} at L/40, {} at L/20",
+        r40.profile,
+        r20.profile
+    );
+    assert!(slope(&r40).abs() < 0.04, "slope at L/40 off by {}", slope(&r40));
+    assert!(
+        r40.rise < 0.08 && r40.rise < r20.rise,
+        "the rise: {} at L/40, {} at L/20",
+        r40.rise,
+        r20.rise
+    );
 }

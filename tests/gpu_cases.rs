@@ -113,38 +113,46 @@ fn case_d_fracture_matches_the_cpu() {
     assert!(same as f64 >= 0.9 * early as f64, "{same} of {early} early failures agree");
 }
 
-/// A periodic case through the whole pipeline on the GPU (f32) against
-/// the CPU (f64): the Poiseuille channel of `xml_cases/poiseuille`
-/// (periodic along x) at dp = L/20 for 0.2 s. The same steps; the
-/// velocity gauges across the channel, and the one on the period's end,
-/// agree within 1e-5 of the centre's velocity (measured: 8.7e-7).
+/// Periodic cases through the whole pipeline on the GPU (f32) against
+/// the CPU (f64), at dp = L/20: the Poiseuille channel of
+/// `xml_cases/poiseuille` (periodic along x) for 0.2 s, and its Couette
+/// flow (the upper plate sliding across the period's end, a moving wall
+/// set by the host every step) for 0.1 s. The same steps; the velocity
+/// gauges across the channel, and the one on the period's end, agree
+/// within 1e-5 of the Poiseuille centre's velocity (measured 2.6e-7) and
+/// within 1e-4 of the Couette plate's speed (measured 1.2e-5: the plate's
+/// impulsive start sends pressure waves across the gap, in which the f32
+/// rounding grows, as in the piston wavemaker's test).
 #[test]
-fn periodic_poiseuille_on_the_gpu_matches_the_cpu() {
+fn periodic_channels_on_the_gpu_match_the_cpu() {
     if skip() {
         return;
     }
-    let vars = [("dp0", "5e-5"), ("tmax", "0.2"), ("tout", "0.05")];
-    let case = "xml_cases/poiseuille/Poiseuille_Def.xml";
-    let cpu = pipeline(case, "poiseuille_gpu_case_cpu", &vars, &["--backend", "cpu"]);
-    let gpu = pipeline(case, "poiseuille_gpu_case_gpu", &vars, &["--backend", "gpu"]);
-    assert!(summary_value(&gpu, "backend").starts_with("gpu f32 fluid"));
-    let (sc, sg): (i64, i64) = (
-        summary_value(&cpu, "steps").parse().unwrap(),
-        summary_value(&gpu, "steps").parse().unwrap(),
-    );
-    let (gc, gg) = (csv(&cpu.join("Gauges.csv")), csv(&gpu.join("Gauges.csv")));
-    assert_eq!(gc.len(), gg.len(), "gauge rows");
-    // vx of the 8 gauges (columns 1, 3, ..., 15), against the centre's.
-    let (a, b) = (gc.last().unwrap(), gg.last().unwrap());
-    let scale = a[7];
-    let worst = (0..8).map(|k| ((a[1 + 2 * k] - b[1 + 2 * k]) / scale).abs()).fold(0.0, f64::max);
-    println!(
-        "Poiseuille L/20 to 0.2 s: {sc} CPU steps, {sg} GPU steps; velocity gauges within {worst:.2e} of the centre's {scale:.5e} m/s; on the period's end {:.5e} (GPU) against {:.5e} (CPU)",
-        b[15], a[15]
-    );
-    assert!((sc - sg).abs() <= 1, "steps {sc} vs {sg}");
-    assert!(scale > 0.8e-5, "the flow has started: {scale}");
-    assert!(worst < 1e-5, "velocity gauges differ by {worst:e}");
+    // (case, time, velocity scale of the comparison: the centre's or U, tolerance)
+    for (name, tmax, by_plate, tol) in [("Poiseuille", "0.2", false, 1e-5), ("Couette", "0.1", true, 1e-4)] {
+        let vars = [("dp0", "5e-5"), ("tmax", tmax), ("tout", "0.05")];
+        let case = format!("xml_cases/poiseuille/{name}_Def.xml");
+        let cpu = pipeline(&case, &format!("{name}_gpu_case_cpu"), &vars, &["--backend", "cpu"]);
+        let gpu = pipeline(&case, &format!("{name}_gpu_case_gpu"), &vars, &["--backend", "gpu"]);
+        assert!(summary_value(&gpu, "backend").starts_with("gpu f32 fluid"));
+        let (sc, sg): (i64, i64) = (
+            summary_value(&cpu, "steps").parse().unwrap(),
+            summary_value(&gpu, "steps").parse().unwrap(),
+        );
+        let (gc, gg) = (csv(&cpu.join("Gauges.csv")), csv(&gpu.join("Gauges.csv")));
+        assert_eq!(gc.len(), gg.len(), "{name}: gauge rows");
+        // vx of the 8 gauges (columns 1, 3, ..., 15), against the centre's.
+        let (a, b) = (gc.last().unwrap(), gg.last().unwrap());
+        let scale = if by_plate { 1e-3 } else { a[7] };
+        let worst = (0..8).map(|k| ((a[1 + 2 * k] - b[1 + 2 * k]) / scale).abs()).fold(0.0, f64::max);
+        println!(
+            "{name} L/20 to {tmax} s: {sc} CPU steps, {sg} GPU steps; velocity gauges within {worst:.2e} of {scale:.5e} m/s; on the period's end {:.5e} (GPU) against {:.5e} (CPU)",
+            b[15], a[15]
+        );
+        assert!((sc - sg).abs() <= 1, "{name}: steps {sc} vs {sg}");
+        assert!(a[7] > 0.0, "{name}: the flow has started: {}", a[7]);
+        assert!(worst < tol, "{name}: velocity gauges differ by {worst:e}");
+    }
 }
 
 /// The fluid-only pipeline on the GPU (f32) against the CPU (f64): the

@@ -348,16 +348,19 @@ fn restart_refuses_what_it_cannot_continue() {
     assert!(e.contains("restart file version 1, this build reads version 3"), "{e}");
 }
 
-/// A periodic run (the Poiseuille channel of xml_cases/poiseuille, periodic
-/// along x, at dp = L/20) continues bit for bit: the period comes from the
-/// case, the wrapped positions from the checkpoint.
+/// Periodic runs continue bit for bit (xml_cases/poiseuille, periodic along
+/// x, at dp = L/20): the Poiseuille channel (the period from the case, the
+/// wrapped positions from the checkpoint) and the Couette flow (its plate
+/// sliding across the period's end, placed by its motion law and wrapped).
 #[test]
 fn restart_continues_a_periodic_run_bit_for_bit() {
-    cpu_continues_bit_for_bit(
-        "xml_cases/poiseuille/Poiseuille_Def.xml",
-        "restart_periodic",
-        &[("dp0", "5e-5")],
-        "0.05",
-        "0.1",
-    );
+    for name in ["Poiseuille", "Couette"] {
+        cpu_continues_bit_for_bit(
+            &format!("xml_cases/poiseuille/{name}_Def.xml"),
+            &format!("restart_periodic_{name}"),
+            &[("dp0", "5e-5")],
+            "0.05",
+            "0.1",
+        );
+    }
 }

@@ -631,7 +631,7 @@ pub fn run_fluid(
         fl.dyn_mut().restore(&r.state, r.counters)?;
     }
     log_fluid(case, f, all, &r);
-    let mut moving = MovingWalls::new(f, all);
+    let mut moving = MovingWalls::new(f, all, r.periodic);
     if let Some(m) = &mut moving {
         // Before the run: the motion sampled over the run keeps the walls
         // in the domain (each step checks it again), and its top speed.
@@ -811,11 +811,17 @@ pub struct MovingWalls {
     cursors: Vec<crate::case::motion::Cursor>,
     /// Object and initial position of each moving particle.
     parts: Vec<(usize, [f64; 2])>,
+    /// Periodic boundaries: along a periodic axis a moving wall that
+    /// leaves the period comes back at its other end (the plate of a
+    /// Couette flow sliding along a periodic channel).
+    periodic: Periodic,
 }
 
 impl MovingWalls {
-    /// The moving walls of `f` among `all.walls` (None without `<motion>`).
-    pub fn new(f: &FluidSetup, all: &CaseParticles) -> Option<Self> {
+    /// The moving walls of `f` among `all.walls` (None without `<motion>`),
+    /// brought back into the period along the axes `periodic` makes
+    /// periodic.
+    pub fn new(f: &FluidSetup, all: &CaseParticles, periodic: Periodic) -> Option<Self> {
         if f.motion.is_empty() {
             return None;
         }
@@ -830,6 +836,7 @@ impl MovingWalls {
             objects: f.motion.clone(),
             cursors: f.motion.iter().map(|o| o.cursor()).collect(),
             parts,
+            periodic,
         })
     }
 
@@ -844,7 +851,8 @@ impl MovingWalls {
     }
 
     /// Positions and velocities of the moving particles at time `t` (each
-    /// object's walk resumes where the last call left it).
+    /// object's walk resumes where the last call left it), the positions
+    /// in the period along periodic axes.
     pub fn at(&mut self, t: f64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
         let poses: Vec<_> = self
             .objects
@@ -852,7 +860,14 @@ impl MovingWalls {
             .zip(self.cursors.iter_mut())
             .map(|(o, c)| o.pose_from(c, t))
             .collect();
-        self.parts.iter().map(|&(k, x0)| poses[k].point(x0)).unzip()
+        let periodic = self.periodic;
+        self.parts
+            .iter()
+            .map(|&(k, x0)| {
+                let (p, v) = poses[k].point(x0);
+                (if periodic.any() { periodic.wrap(p) } else { p }, v)
+            })
+            .unzip()
     }
 
     /// `Err` naming the group, the time and the place when a moving
