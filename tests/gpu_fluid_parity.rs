@@ -887,7 +887,8 @@ fn fixed_time_step_is_taken_on_both_backends() {
 /// by the step's last update): the Taylor-Green vortex of
 /// `tests/periodic.rs` (40 x 40 particles, a box periodic along x and z)
 /// carried by a drift (2, 1) m/s, so that particles cross both ends of
-/// both periods, 120 steps of each integrator. The GPU takes the CPU's dt
+/// both periods, 120 steps of each integrator and of the symplectic step
+/// with shifting (Full: the sums across the ends). The GPU takes the CPU's dt
 /// sequence and follows its positions (nearest image: a particle on a
 /// period's end may sit on either side), densities and vortex energy; no
 /// particle is excluded and every one is inside the period on both.
@@ -900,8 +901,21 @@ fn periodic_vortex_crossing_both_ends_matches_on_both_backends() {
     let mass: Vec<f64> = mass.iter().map(|&m| f32r(m)).collect();
     let vel: Vec<[f64; 2]> = vel.iter().map(|v| [f32r(v[0]), f32r(v[1])]).collect();
     let period = set.periodic;
-    for integrator in [Integrator::Symplectic, Integrator::Verlet { steps: 40 }] {
+    let mut plain: Vec<[f64; 2]> = Vec::new();
+    let full = lpmsph::stages::sph::Shifting {
+        mode: lpmsph::stages::sph::ShiftMode::Full,
+        coef: -2.0,
+        tfs: 0.0,
+    };
+    for (integrator, shifting) in [
+        (Integrator::Symplectic, None),
+        (Integrator::Verlet { steps: 40 }, None),
+        (Integrator::Symplectic, Some(full)),
+    ] {
+        // The CPU positions of the symplectic run without shifting, against
+        // which the shift shows.
         set.integrator = integrator;
+        set.shifting = shifting;
         let s = Scene {
             set,
             kind: kind.clone(),
@@ -924,10 +938,15 @@ fn periodic_vortex_crossing_both_ends_matches_on_both_backends() {
             );
         }
         let (cs, gs) = (FluidState::of_cpu(&c), g.read_state());
-        let (mut ep, mut er, mut crossed) = (0.0f64, 0.0f64, 0usize);
+        let (mut ep, mut er, mut crossed, mut ep_end) = (0.0f64, 0.0f64, 0usize, 0.0f64);
         for i in 0..s.pos.len() {
             let im = period.image(cs.pos[i], gs.pos[i]);
-            ep = ep.max((cs.pos[i][0] - im[0]).hypot(cs.pos[i][1] - im[1]) / s.set.dp);
+            let e = (cs.pos[i][0] - im[0]).hypot(cs.pos[i][1] - im[1]) / s.set.dp;
+            ep = ep.max(e);
+            let near_end = [0, 1].iter().any(|&d| cs.pos[i][d].min(1.0 - cs.pos[i][d]) < 3.0 * s.set.dp);
+            if near_end {
+                ep_end = ep_end.max(e);
+            }
             er = er.max((cs.rho[i] - gs.rho[i]).abs() / cs.rho[i]);
             // Wrapped back: now below where the drift alone would have taken it.
             crossed += (cs.pos[i][0] < s.pos[i][0] || cs.pos[i][1] < s.pos[i][1]) as usize;
@@ -939,8 +958,22 @@ fn periodic_vortex_crossing_both_ends_matches_on_both_backends() {
             }
         }
         let (ke_c, ke_g) = (c.kinetic_energy(), g.kinetic_energy());
+        let shifted_by = if shifting.is_some() {
+            (0..s.pos.len())
+                .map(|i| {
+                    let im = period.image(cs.pos[i], plain[i]);
+                    (cs.pos[i][0] - im[0]).hypot(cs.pos[i][1] - im[1]) / s.set.dp
+                })
+                .fold(0.0, f64::max)
+        } else {
+            if plain.is_empty() {
+                plain.clone_from(&cs.pos);
+            }
+            0.0
+        };
         println!(
-            "periodic vortex, {integrator:?}: {} particles, {steps} steps to t = {:.4} s, {crossed} wrapped across an end: dt {edt:.2e} relative, positions {ep:.2e} dp, densities {er:.2e}, kinetic energy {ke_c:.6e} / {ke_g:.6e} J/m",
+            "periodic vortex, {integrator:?}, shifting {} (moved the CPU particles by up to {shifted_by:.2e} dp): {} particles, {steps} steps to t = {:.4} s, {crossed} wrapped across an end: dt {edt:.2e} relative, positions {ep:.2e} dp ({ep_end:.2e} within 3 dp of an end), densities {er:.2e}, kinetic energy {ke_c:.6e} / {ke_g:.6e} J/m",
+            shifting.is_some(),
             s.pos.len(),
             c.time
         );
@@ -948,8 +981,15 @@ fn periodic_vortex_crossing_both_ends_matches_on_both_backends() {
         assert_eq!(g.excluded_counts(), [0; 3]);
         assert!(crossed > 100, "{integrator:?}: only {crossed} particles crossed an end");
         // The vortex's densities lie 0.5 % about rho0: f32 rounding of
-        // rho - rho0 over 120 steps.
-        assert!(ep < 1e-4 && er < 1e-6, "{integrator:?}: positions {ep:.2e} dp, densities {er:.2e}");
+        // rho - rho0 over 120 steps. Shifting moves each particle along
+        // grad C, which on the near-lattice is mostly rounding: the f32
+        // differences grow (as much in the bulk as at the ends).
+        let tol = if shifting.is_some() { 3e-4 } else { 1e-4 };
+        assert!(
+            shifting.is_none() || shifted_by > 30.0 * tol,
+            "the shift moved the particles {shifted_by:.2e} dp only"
+        );
+        assert!(ep < tol && er < 1e-6, "{integrator:?}: positions {ep:.2e} dp, densities {er:.2e}");
         assert!((ke_g / ke_c - 1.0).abs() < 1e-5, "{integrator:?}: kinetic energy {ke_g} vs {ke_c}");
     }
 }
