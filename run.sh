@@ -29,18 +29,23 @@ step "lpmsph-solver $out"
 "$bin/lpmsph-solver" "$out" || fail "solver failed"
 [ -f "$out/Run.summary" ] || fail "solver did not finish ($out/Run.summary missing)"
 
-if grep -q '<crack' "$out/case.xml"; then
+# The solid's post-processing needs its snapshots (data/Part_*.bin); a
+# fluid-only case writes PartFluid.pvd instead.
+solid=no
+compgen -G "$out/data/Part_*.bin" >/dev/null && solid=yes
+
+if [ "$solid" = yes ] && grep -q '<crack' "$out/case.xml"; then
     step "lpmsph-sif: stress intensity factors"
     "$bin/lpmsph-sif" "$out" || fail "lpmsph-sif failed"
 fi
 
-if [ -x "$bin/lpmsph-probe" ]; then
+if [ "$solid" = yes ] && [ -x "$bin/lpmsph-probe" ]; then
     step "lpmsph-probe: displacement and stress at the centre of the domain"
     centre=$(awk -F'"' '/<pointmin/{x0=$2; z0=$6} /<pointmax/{x1=$2; z1=$6} END{printf "%g,%g", (x0+x1)/2, (z0+z1)/2}' "$out/case.xml")
     "$bin/lpmsph-probe" "$out" --point "$centre" || fail "lpmsph-probe failed"
 fi
 
-if [ -x "$bin/lpmsph-vtk" ]; then
+if [ "$solid" = yes ] && [ -x "$bin/lpmsph-vtk" ]; then
     step "lpmsph-vtk: Sigma1 and Damage only"
     "$bin/lpmsph-vtk" "$out" --out "$out/vtk_sigma1" --vars Sigma1,Damage || fail "lpmsph-vtk failed"
 fi
@@ -56,4 +61,9 @@ fi
 
 step "done"
 cat "$out/Run.summary"
-echo "ParaView: open $out/Part.pvd (particles as points; colour by Sigma1, Damage or Displacement)"
+if [ "$solid" = yes ]; then
+    echo "ParaView: open $out/Part.pvd (particles as points; colour by Sigma1, Damage or Displacement)"
+fi
+if [ -f "$out/PartFluid.pvd" ]; then
+    echo "ParaView: open $out/PartFluid.pvd (fluid and wall particles; colour by Vel, Press or Rhop); gauges in $out/Gauges.csv"
+fi
