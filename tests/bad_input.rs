@@ -1463,3 +1463,104 @@ fn bad_periodic() {
     let (_, _, line) = gencase_fails("periodic/coupled", "bad.xml", &text, &[]);
     assert_says(&line, &["periodic boundaries with an LPM solid are not offered"]);
 }
+
+/// Bad wave paddles (`<special><wavepaddles>`): one line naming the file,
+/// the line of the element and what was expected.
+#[test]
+fn bad_wave_paddles() {
+    const W: &str = include_str!("../xml_cases/wavemaker/WavemakerPaddle_Def.xml");
+    let order = r#"<waveorder value="1" comment="first order (2 is refused: docs/VALIDATION.md)" />"#;
+    let dir = r#"<pistondir x="1" y="0" z="0" />"#;
+    let height = r#"<waveheight value="0.0519564304" units_comment="m: Biesel's H for the stroke 0.04 m of the mvrectsinu piston" />"#;
+    let depth = r#"<depth value="0.3" units_comment="m" />"#;
+    let null = r#"<mvnull id="1" />"#;
+    for n in [order, dir, height, depth, null] {
+        assert!(W.contains(n), "{n}");
+    }
+    // (test, replaced, by, the text on the error's line, message)
+    for (test, from, to, needle, says) in [
+        (
+            "paddle/order",
+            order,
+            r#"<waveorder value="3" />"#,
+            "<waveorder",
+            "waveorder = 3: expected 1 (first order)",
+        ),
+        (
+            "paddle/second_order",
+            order,
+            r#"<waveorder value="2" />"#,
+            "<waveorder",
+            "waveorder = 2: second-order generation (Madsen's correction) is not offered here",
+        ),
+        (
+            "paddle/dir",
+            dir,
+            r#"<pistondir x="1" y="1" z="0" />"#,
+            "<pistondir",
+            "expected a direction in the x-z plane",
+        ),
+        (
+            "paddle/height",
+            height,
+            r#"<waveheight value="-0.1" />"#,
+            "<waveheight",
+            "waveheight = -0.1 must be positive",
+        ),
+        (
+            "paddle/no_depth",
+            depth,
+            "",
+            "                <piston>",
+            "missing child element <depth value>",
+        ),
+        (
+            "paddle/flap",
+            "                <piston>",
+            "                <flap>",
+            "<flap>",
+            "flap wave paddles are not offered here",
+        ),
+        (
+            "paddle/moving",
+            null,
+            r#"<mvrect id="1" duration="1"><vel x="0.1" y="0" z="0" /></mvrect>"#,
+            "                <piston>",
+            "the group moves by its <objreal>",
+        ),
+        (
+            "paddle/spectrum",
+            "            <wavepaddles>",
+            "            <wavepaddles><piston_spectrum />",
+            "<piston_spectrum",
+            "irregular waves (a spectrum) are not offered",
+        ),
+        (
+            "paddle/awas",
+            depth,
+            &format!("{depth}<awas_zsurf />"),
+            "<awas_zsurf",
+            "active wave absorption (AWAS) is not offered",
+        ),
+    ] {
+        let mut text = W.replacen(from, to, 1);
+        if test == "paddle/flap" {
+            text = text.replacen("</piston>", "</flap>", 1);
+        }
+        let (input, _, line) = gencase_fails(test, "bad.xml", &text, &[]);
+        assert_says(&line, &[&at(&input, line_of(&text, needle)), says]);
+    }
+    // The paddle's group without a <motion> entry.
+    let a = W.find("<motion>").unwrap();
+    let b = W.find("</motion>").unwrap() + "</motion>".len();
+    let mut text = W.to_string();
+    text.replace_range(a..b, "");
+    let (input, _, line) = gencase_fails("paddle/no_motion", "bad.xml", &text, &[]);
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(&text, "                <piston>")),
+            "a paddle's particles must be a moving group of <motion>",
+        ],
+    );
+}

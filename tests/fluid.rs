@@ -991,3 +991,58 @@ fn couette_flow_under_a_plate_sliding_across_the_period_follows_the_series() {
         r20.rise
     );
 }
+
+/// DualSPHysics' wave paddle (`<special><wavepaddles><piston>`, regular
+/// waves of first order; `xml_cases/wavemaker/WavemakerPaddle_Def.xml`):
+/// asked for the height H = 0.05196 m that Biesel's transfer function
+/// gives for the stroke 0.04 m at T = 1 s, h = 0.3 m, the paddle moves
+/// as the `mvrectsinu` piston of `WavemakerDamping_Def.xml`, whose waves
+/// `piston_wavemaker_makes_the_waves_of_linear_theory` validates. Both to
+/// 1.25 s on 2 threads: every piston particle at x0 + 0.02 sin(2 pi t) at
+/// the end (0.02 m out; within 1e-7 m, measured 1.1e-8: placed at its pose
+/// at the last step's start, it moves on at that velocity over the step),
+/// and every gauge of the two runs the same within 1e-6 m (the surface)
+/// and 1e-4 relative (the force on the piston) (measured: the same to the
+/// digits written).
+#[test]
+fn wave_paddle_piston_moves_as_biesel_asks_and_makes_the_mvrectsinu_waves() {
+    let extra = ["--threads", "2", "--time-max", "1.25"];
+    let paddle = pipeline("xml_cases/wavemaker/WavemakerPaddle_Def.xml", "wave_paddle", &[], &extra);
+    let sinu = pipeline("xml_cases/wavemaker/WavemakerDamping_Def.xml", "wave_paddle_sinu", &[], &extra);
+    let r = lpmsph::io::restart::read(&paddle).unwrap();
+    let fl = r.fluid.unwrap();
+    let parts = lpmsph::io::particle_file::read(&paddle.join("particles.lpm")).unwrap();
+    let nf = parts.fluid.len();
+    let t = fl.counters.0;
+    let want = 0.02 * (2.0 * std::f64::consts::PI * t).sin();
+    let mut worst = 0.0f64;
+    let mut moved = 0;
+    for j in (0..parts.walls.len()).filter(|&j| parts.walls.mk[j] == 10) {
+        let d = [
+            fl.state.pos[nf + j][0] - parts.walls.pos[j][0],
+            fl.state.pos[nf + j][1] - parts.walls.pos[j][1],
+        ];
+        worst = worst.max((d[0] - want).abs()).max(d[1].abs());
+        moved += 1;
+    }
+    let (gp, gs) = (csv(&paddle.join("Gauges.csv")), csv(&sinu.join("Gauges.csv")));
+    assert_eq!(gp.len(), gs.len(), "gauge rows");
+    let (mut surface, mut force) = (0.0f64, 0.0f64);
+    for (a, b) in gp.iter().zip(&gs) {
+        assert!((a[0] - b[0]).abs() < 1e-8, "row times {} and {}", a[0], b[0]);
+        // Columns: time, Piston fx, fz, then Swl x, z pairs.
+        force = force.max((a[1] - b[1]).abs() / b[1].abs().max(100.0));
+        for k in 3..a.len() {
+            surface = surface.max((a[k] - b[k]).abs());
+        }
+    }
+    println!(
+        "wave paddle to t = {t:.4} s: {moved} piston particles at x0 + {want:.6} m within {worst:.1e} m; against the mvrectsinu piston: surfaces within {surface:.1e} m, force on the piston within {force:.1e} relative ({} rows)",
+        gp.len()
+    );
+    assert!(moved == 75 && (t - 1.25).abs() < 1e-3, "{moved} piston particles, t = {t}");
+    // Placed at its pose at the start of the last step, the piston moved on
+    // at that velocity: O(dt^2 a) = 2e-8 m.
+    assert!(worst < 1e-7, "the piston is {worst:e} m off its stroke");
+    assert!(surface < 1e-6 && force < 1e-4, "surfaces {surface:e} m, force {force:e}");
+}

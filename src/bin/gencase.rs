@@ -146,6 +146,21 @@ fn run(args: &Args) -> Result<(), String> {
         let motion = case.fluid.as_ref().map_or(&[][..], |f| &f.motion[..]);
         for o in motion {
             let n = all.walls.mk.iter().filter(|&&m| m == o.mk).count();
+            if let Some(lpmsph::case::motion::MoveKind::WavePiston(w)) = o.moves.first().map(|m| &m.kind) {
+                lpmsph::say!(
+                    "  {n} wall particles of mk {} are a wave paddle (<wavepaddles><piston>, from t = {} s): H = {} m, T = {} s, depth {} m, k = {:.4} 1/m (L = {:.4} m, kh = {:.4}), stroke S0 = {:.6} m (first order)",
+                    o.mk,
+                    o.start,
+                    w.height,
+                    w.period,
+                    w.depth,
+                    w.k,
+                    2.0 * std::f64::consts::PI / w.k,
+                    w.k * w.depth,
+                    2.0 * w.a1
+                );
+                continue;
+            }
             lpmsph::say!(
                 "  {n} wall particles of mk {} move (<motion>: {} movement(s) from t = {} s)",
                 o.mk,

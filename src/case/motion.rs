@@ -103,8 +103,106 @@ pub enum MoveKind {
         /// Point of the axis (x, z).
         centre: [f64; 2],
     },
+    /// A piston wave paddle of `<special><wavepaddles><piston>`
+    /// (regular waves, first order): the displacement along `dir` that
+    /// [`WavePiston::at`] gives.
+    WavePiston(WavePiston),
     /// `mvnull`: ends the chain.
     Null,
+}
+
+/// A piston wave paddle (DualSPHysics `<wavepaddles><piston>`, regular
+/// waves of first order): linear wavemaker theory's stroke for the wave
+/// height (Biesel; Dean & Dalrymple sec. 6.2), S0 = H / m1 with
+/// m1 = 2 (cosh 2kh - 1) / (sinh 2kh + 2kh), and X(t) = S0/2 sin(theta),
+/// theta = omega t + phase; k solves the dispersion relation
+/// omega^2 = g k tanh kh. Over the first `ramp` seconds the displacement
+/// grows linearly from nothing; without a ramp it is X(t) - X(0), so that
+/// the piston starts where it is drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WavePiston {
+    /// Unit direction of the stroke in x-z.
+    pub dir: [f64; 2],
+    /// Wave height H \[m\], period T \[s\] and depth h \[m\] asked for.
+    pub height: f64,
+    /// Wave period T \[s\].
+    pub period: f64,
+    /// Water depth h at the paddle \[m\].
+    pub depth: f64,
+    /// Wave number k \[1/m\] from the dispersion relation.
+    pub k: f64,
+    /// Amplitude S0 / 2 \[m\].
+    pub a1: f64,
+    /// Initial phase \[rad\] (DualSPHysics' `phase` times pi).
+    pub phase: f64,
+    /// Length of the initial ramp \[s\] (DualSPHysics' `ramp` periods times T).
+    pub ramp: f64,
+}
+
+impl WavePiston {
+    /// The paddle for waves of height `height`, period `period` in water
+    /// `depth` deep under gravity `g` (> 0); `phase` \[rad\], `ramp` \[s\].
+    pub fn new(dir: [f64; 2], height: f64, period: f64, depth: f64, g: f64, phase: f64, ramp: f64) -> Self {
+        let omega = 2.0 * std::f64::consts::PI / period;
+        let k = wave_number(omega, depth, g);
+        let kh = k * depth;
+        let m1 = 2.0 * ((2.0 * kh).cosh() - 1.0) / ((2.0 * kh).sinh() + 2.0 * kh);
+        let a1 = 0.5 * height / m1;
+        Self {
+            dir,
+            height,
+            period,
+            depth,
+            k,
+            a1,
+            phase,
+            ramp,
+        }
+    }
+
+    /// Angular frequency omega = 2 pi / T \[1/s\].
+    pub fn omega(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.period
+    }
+
+    /// X(theta) and dX/dt at `tau` after the start, without the ramp.
+    fn raw(&self, tau: f64) -> (f64, f64) {
+        let w = self.omega();
+        let th = w * tau + self.phase;
+        (self.a1 * th.sin(), w * self.a1 * th.cos())
+    }
+
+    /// Displacement along `dir` \[m\] and its rate \[m/s\] at `tau` after
+    /// the paddle starts.
+    pub fn at(&self, tau: f64) -> (f64, f64) {
+        let (x, v) = self.raw(tau);
+        if self.ramp > 0.0 {
+            if tau < self.ramp {
+                let f = tau / self.ramp;
+                return (f * x, f * v + x / self.ramp);
+            }
+            return (x, v);
+        }
+        (x - self.raw(0.0).0, v)
+    }
+}
+
+/// The wave number k of angular frequency `omega` in water `depth` deep
+/// under gravity `g`: the root of omega^2 = g k tanh(k depth) (Newton from
+/// the deep-water value; quadratic convergence, to 1e-15 relative).
+pub fn wave_number(omega: f64, depth: f64, g: f64) -> f64 {
+    let mut k = (omega * omega / g).max(omega / (g * depth).sqrt());
+    for _ in 0..100 {
+        let t = (k * depth).tanh();
+        let f = g * k * t - omega * omega;
+        let df = g * t + g * k * depth * (1.0 - t * t);
+        let dk = f / df;
+        k -= dk;
+        if dk.abs() <= 1e-15 * k {
+            break;
+        }
+    }
+    k
 }
 
 /// The samples of a movement read from a file: times from the file's
@@ -318,6 +416,11 @@ impl MotionObject {
                     pose.centre = *centre;
                     rotation(d[0], *centre)
                 }
+                MoveKind::WavePiston(w) => {
+                    let (d, v) = w.at(tau);
+                    c.vel = [v * w.dir[0], v * w.dir[1]];
+                    Transform2::translation([d * w.dir[0], d * w.dir[1]])
+                }
             };
             pose.map = step.then_apply(&pose.map);
             if now {
@@ -337,7 +440,10 @@ impl MotionObject {
             // The sinusoids hand on their phase, not a velocity (DualSPHysics
             // resets Vel and VelAng for them), and the file movements
             // nothing (theirs are never set).
-            if matches!(m.kind, MoveKind::RectSinu { .. } | MoveKind::RectFile { .. }) {
+            if matches!(
+                m.kind,
+                MoveKind::RectSinu { .. } | MoveKind::RectFile { .. } | MoveKind::WavePiston(_)
+            ) {
                 c.vel = [0.0; 2];
             }
             if matches!(m.kind, MoveKind::RotSinu { .. } | MoveKind::RotFile { .. }) {
@@ -741,6 +847,61 @@ fn read_table(cx: &Ctx, f: &Element, angle: Option<f64>) -> R<MotionTable> {
 mod tests {
     use super::*;
 
+    /// The wave paddle against linear theory, computed independently: the
+    /// flume of xml_cases/wavemaker (T = 1 s, h = 0.3 m), where Biesel's H
+    /// for the stroke 0.04 m is 0.05196 m.
+    #[test]
+    fn wave_piston_stroke_follows_biesel() {
+        let (g, h, t) = (9.81, 0.3, 1.0);
+        let w = 2.0 * std::f64::consts::PI / t;
+        let k = wave_number(w, h, g);
+        assert!((w * w - g * k * (k * h).tanh()).abs() < 1e-12 * w * w, "dispersion");
+        assert!((k - 4.5764159).abs() < 1e-6, "k = {k}");
+        // Deep and shallow limits.
+        assert!((wave_number(w, 100.0, g) - w * w / g).abs() < 1e-9);
+        assert!((wave_number(0.01, 1.0, g) / (0.01 / g.sqrt()) - 1.0).abs() < 1e-5);
+        let p1 = WavePiston::new([1.0, 0.0], 0.0519564304, t, h, g, 0.0, 0.0);
+        let kh = k * h;
+        let m1 = 2.0 * ((2.0 * kh).cosh() - 1.0) / ((2.0 * kh).sinh() + 2.0 * kh);
+        assert!(
+            (m1 - 1.2989108).abs() < 1e-6 && (p1.a1 - 0.02).abs() < 1e-10,
+            "m1 {m1}, S0/2 = {}",
+            p1.a1
+        );
+        // X(t) = 0.02 sin(2 pi t), from rest where it is drawn.
+        for tau in [0.0, 0.1, 0.25, 0.6, 3.3] {
+            let (x, v) = p1.at(tau);
+            assert!((x - 0.02 * (w * tau).sin()).abs() < 1e-10 && (v - 0.02 * w * (w * tau).cos()).abs() < 1e-9);
+        }
+        // A phase without a ramp starts from the drawn place; a ramp of
+        // two periods grows the displacement linearly from nothing.
+        let ph = WavePiston::new([1.0, 0.0], 0.0519564304, t, h, g, 0.5 * std::f64::consts::PI, 0.0);
+        assert!(ph.at(0.0).0.abs() < 1e-15 && (ph.at(0.5).0 + 0.04).abs() < 1e-9);
+        let r = WavePiston::new([0.6, 0.8], 0.0519564304, t, h, g, 0.0, 2.0);
+        assert_eq!(r.at(0.0), (0.0, 0.0));
+        assert!((r.at(0.25).0 - 0.125 * 0.02).abs() < 1e-10 && (r.at(2.25).0 - 0.02).abs() < 1e-10);
+        // Along its direction: an object moved by it.
+        let o = MotionObject {
+            mk: 1,
+            line: 1,
+            start: 0.5,
+            finish: None,
+            first: 0,
+            moves: vec![Movement {
+                id: 1,
+                duration: f64::INFINITY,
+                next: None,
+                kind: MoveKind::WavePiston(r),
+            }],
+        };
+        let (x, v) = o.pose_at(2.75).point([1.0, 2.0]);
+        assert!(
+            (x[0] - 1.0 - 0.6 * 0.02).abs() < 1e-10 && (x[1] - 2.0 - 0.8 * 0.02).abs() < 1e-10,
+            "{x:?}"
+        );
+        assert!(v[0].abs() < 1e-9 && v[1].abs() < 1e-9, "{v:?}");
+    }
+
     fn obj(moves: Vec<(f64, Option<usize>, MoveKind)>, start: f64) -> MotionObject {
         MotionObject {
             mk: 1,
@@ -964,4 +1125,207 @@ mod tests {
         );
         close(r.pose_at(3.0).point([2.0, 0.0]).0, [1.0, 1.0], "after the last row");
     }
+}
+
+/// One `<special><wavepaddles><piston>`: the moving group it drives and
+/// its paddle, applied to that group's `<objreal>` by [`apply_paddles`].
+#[derive(Clone, Debug)]
+pub(super) struct PaddleSpec {
+    /// `<mkbound value>`.
+    mk: u32,
+    /// The `<piston>` element, for messages.
+    el: Element,
+    /// `<start value>` \[s\].
+    start: f64,
+    /// `<duration value>` \[s\] (None: to the end of the run).
+    duration: Option<f64>,
+    /// The paddle.
+    piston: WavePiston,
+}
+
+/// Reads `<special><wavepaddles>` (DualSPHysics' JWaveGen XML): regular
+/// waves of first order from `<piston>` paddles under gravity `gravity`
+/// (x, z); second order and the other generators are refused in one line.
+/// Returns the paddles and, in `warnings`, what is read and left out.
+pub(super) fn parse_wavepaddles(cx: &Ctx, w: &Element, gravity: [f64; 2], warnings: &mut Vec<String>) -> R<Vec<PaddleSpec>> {
+    let mut out = Vec::new();
+    for p in &w.children {
+        match p.name.as_str() {
+            "piston" => {}
+            "flap" => {
+                return Err(cx.err(
+                    p,
+                    "flap wave paddles are not offered here: turn the flap with <motion> <mvrotsinu> (linear flap theory gives its angle for a wave height)".into(),
+                ))
+            }
+            "piston_spectrum" | "flap_spectrum" => {
+                return Err(cx.err(
+                    p,
+                    "irregular waves (a spectrum) are not offered here: move the piston along a series of your own with <motion> <mvrectfile>".into(),
+                ))
+            }
+            "piston_solitary" => {
+                return Err(cx.err(
+                    p,
+                    "solitary waves are not offered here: move the piston along their stroke with <motion> <mvrectfile>".into(),
+                ))
+            }
+            other => {
+                return Err(cx.err(
+                    p,
+                    format!("unknown wave paddle <{other}> (expected <piston>, regular waves of first or second order)"),
+                ))
+            }
+        }
+        cx.check(
+            p,
+            &[],
+            &[
+                "mkbound",
+                "waveorder",
+                "start",
+                "duration",
+                "depth",
+                "pistondir",
+                "waveheight",
+                "waveperiod",
+                "phase",
+                "ramp",
+                "savemotion",
+                "awas_zsurf",
+            ],
+        )?;
+        if let Some(a) = cx.one_child(p, "awas_zsurf")? {
+            return Err(cx.err(
+                a,
+                "active wave absorption (AWAS) is not offered here: absorb the waves with a <damping> zone before the end wall".into(),
+            ));
+        }
+        let value = |name: &str| -> R<Option<(f64, &Element)>> {
+            match cx.one_child(p, name)? {
+                None => Ok(None),
+                Some(e) => {
+                    cx.check(e, &["value"], &[])?;
+                    Ok(Some((cx.req_f64(e, "value")?, e)))
+                }
+            }
+        };
+        let required =
+            |name: &str| -> R<(f64, &Element)> { value(name)?.ok_or_else(|| cx.err(p, format!("missing child element <{name} value>"))) };
+        let (mk, mk_el) = required("mkbound")?;
+        if mk < 0.0 || mk.fract() != 0.0 {
+            return Err(cx.err(mk_el, format!("mkbound = {mk}: expected the mk of a <setmkbound> group")));
+        }
+        match value("waveorder")? {
+            None => {}
+            Some((o, _)) if o == 1.0 => {}
+            Some((o, e)) if o == 2.0 => {
+                return Err(cx.err(
+                    e,
+                    "waveorder = 2: second-order generation (Madsen's correction) is not offered here: it could not be validated (docs/VALIDATION.md \"Wave paddles\"); give waveorder 1".into(),
+                ))
+            }
+            Some((o, e)) => return Err(cx.err(e, format!("waveorder = {o}: expected 1 (first order)"))),
+        }
+        let positive = |name: &str| -> R<f64> {
+            let (v, e) = required(name)?;
+            if !(v > 0.0) {
+                return Err(cx.err(e, format!("{name} = {v} must be positive")));
+            }
+            Ok(v)
+        };
+        let (depth, height, period) = (positive("depth")?, positive("waveheight")?, positive("waveperiod")?);
+        let start = match value("start")? {
+            Some((v, e)) if v < 0.0 => return Err(cx.err(e, format!("start = {v} must not be negative"))),
+            v => v.map_or(0.0, |v| v.0),
+        };
+        let duration = match value("duration")? {
+            Some((v, e)) if v < 0.0 => return Err(cx.err(e, format!("duration = {v} must not be negative (0: to the end of the run)"))),
+            Some((v, _)) if v > 0.0 => Some(v),
+            _ => None,
+        };
+        let ramp = match value("ramp")? {
+            Some((v, e)) if v < 0.0 => return Err(cx.err(e, format!("ramp = {v} must not be negative (periods of the initial ramp)"))),
+            v => v.map_or(0.0, |v| v.0),
+        };
+        let phase = value("phase")?.map_or(0.0, |v| v.0) * std::f64::consts::PI;
+        let dir = match cx.one_child(p, "pistondir")? {
+            None => [1.0, 0.0],
+            Some(e) => {
+                let d = cx.point(e, &[])?;
+                let y = cx.opt_f64(e, "y")?.unwrap_or(0.0);
+                let n = d[0].hypot(d[1]);
+                if y != 0.0 || !(n > 0.0) {
+                    return Err(cx.err(
+                        e,
+                        format!("pistondir ({}, {y}, {}): expected a direction in the x-z plane (y = 0)", d[0], d[1]),
+                    ));
+                }
+                [d[0] / n, d[1] / n]
+            }
+        };
+        let g = -gravity[1];
+        if !(g > 0.0) {
+            return Err(cx.err(
+                p,
+                format!(
+                    "a wave paddle needs gravity downwards along z (the dispersion relation): gravity z = {}",
+                    gravity[1]
+                ),
+            ));
+        }
+        if let Some(e) = cx.one_child(p, "savemotion")? {
+            warnings.push(cx.err(e, "<savemotion> left out: the piston's motion is in the wall particles of PartFluid_NNNN.vtu, and <force mkbound> gauges give its load".into()).to_string());
+        }
+        out.push(PaddleSpec {
+            mk: mk as u32,
+            el: Element {
+                children: Vec::new(),
+                ..p.clone()
+            },
+            start,
+            duration,
+            piston: WavePiston::new(dir, height, period, depth, g, phase, ramp * period),
+        });
+    }
+    if out.is_empty() {
+        return Err(cx.err(w, "<wavepaddles> holds no <piston>".into()));
+    }
+    Ok(out)
+}
+
+/// Drives the moving groups of `motion` by the wave paddles `paddles`: as
+/// in DualSPHysics, a paddle's particles must be a moving group whose
+/// `<objreal>` holds only an `<mvnull>` (the paddle gives its motion from
+/// the paddle's `start` for its `duration`; `<begin finish>` still ends it).
+pub(super) fn apply_paddles(cx: &Ctx, motion: &mut [MotionObject], paddles: &[PaddleSpec]) -> R<()> {
+    for p in paddles {
+        let Some(o) = motion.iter_mut().find(|o| o.mk == p.mk) else {
+            return Err(cx.err(
+                &p.el,
+                format!(
+                    "mkbound = {}: a paddle's particles must be a moving group of <motion>, as in DualSPHysics: add <objreal ref=\"{}\"><begin mov=\"1\" start=\"0\" /><mvnull id=\"1\" /></objreal>",
+                    p.mk, p.mk
+                ),
+            ));
+        };
+        if !matches!(o.moves[o.first].kind, MoveKind::Null) {
+            return Err(cx.err(
+                &p.el,
+                format!(
+                    "mkbound = {}: the group moves by its <objreal> (line {}) and by this paddle: give the <objreal> only an <mvnull>",
+                    p.mk, o.line
+                ),
+            ));
+        }
+        o.start = p.start;
+        o.first = 0;
+        o.moves = vec![Movement {
+            id: 1,
+            duration: p.duration.unwrap_or(f64::INFINITY),
+            next: None,
+            kind: MoveKind::WavePiston(p.piston),
+        }];
+    }
+    Ok(())
 }

@@ -167,9 +167,7 @@ fn not_offered(name: &str) -> Option<&'static str> {
         // DualSPHysics' <special> features.
         "shifting" => "shifting zones are not offered here: switch particle shifting on for the whole fluid with the <parameter> keys Shifting, ShiftCoef and ShiftTFS",
         "inout" => "inflow and outflow boundaries (inlet/outlet) are not offered here",
-        "wavepaddles" | "mlayerpistons" => {
-            "wave generation by <wavepaddles> is not offered here: move a piston or a flap with <motion> (mvrectsinu, mvrotsinu)"
-        }
+        "mlayerpistons" => "multi-layer pistons are not offered here: a <wavepaddles> <piston>, or a piston moved by <motion>",
         "relaxationzones" => "relaxation zones (wave generation and absorption) are not offered here",
         "accinputs" => "external accelerations (<accinputs>) are not offered here: give the body acceleration as <gravity>",
         "chrono" | "moorings" => "coupling with Project Chrono or MoorDyn is not offered here (a moving solid is an LPM <solid>)",
@@ -858,8 +856,14 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     let mut probes = None;
     let mut gauges = None;
     let mut damping = crate::stages::sph::DampingZones::default();
+    let mut paddles = Vec::new();
+    let mut paddles_el = None;
     if let Some(sp) = cx.one_child(exe, "special")? {
-        cx.check(sp, &[], &["relaxation", "probes", "gauges", "damping"])?;
+        cx.check(sp, &[], &["relaxation", "probes", "gauges", "damping", "wavepaddles"])?;
+        if let Some(w) = cx.one_child(sp, "wavepaddles")? {
+            paddles = super::motion::parse_wavepaddles(&cx, w, gravity, &mut warnings)?;
+            paddles_el = Some(w);
+        }
         if let Some(d) = cx.one_child(sp, "damping")? {
             if !commands.iter().any(|c| matches!(c, Command::SetMkFluid { .. })) {
                 return Err(cx.err(
@@ -1076,7 +1080,7 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                 .to_string(),
             );
         }
-        let motion = match cx.one_child(casedef, "motion")? {
+        let mut motion = match cx.one_child(casedef, "motion")? {
             None => Vec::new(),
             Some(m) => {
                 if !no_solid {
@@ -1088,6 +1092,7 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
                 super::motion::parse_motion(&cx, m, &bound_mks, &fluid_mks)?
             }
         };
+        super::motion::apply_paddles(&cx, &mut motion, &paddles)?;
         let mut periodic = [false; 2];
         for &(el, axis) in &periodic_keys {
             if !no_solid {
@@ -1116,6 +1121,12 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             return Err(cx.err(
                 m,
                 "<motion> moves boundaries of a fluid, but the geometry draws no fluid (<setmkfluid>)".into(),
+            ));
+        }
+        if let Some(w) = paddles_el {
+            return Err(cx.err(
+                w,
+                "<wavepaddles> move boundaries of a fluid, but the geometry draws no fluid (<setmkfluid>)".into(),
             ));
         }
         if let Some(&(el, _)) = periodic_keys.first() {
