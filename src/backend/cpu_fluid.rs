@@ -189,19 +189,14 @@ impl Cells {
     /// extent along them).
     ///
     /// # Panics
-    /// When a period holds fewer than [`MIN_PERIODIC_CELLS`] cells of
-    /// `support` (the case set-up refuses such a case first).
+    /// When a period holds too few cells ([`Periodic::cells`]; the case
+    /// set-up refuses such a case first).
     fn new(domain: ([f64; 2], [f64; 2]), support: f64, periodic: Periodic) -> Self {
         let mut size = [support; 2];
         let n = [0, 1].map(|d| {
             let w = domain.1[d] - domain.0[d];
             if periodic.along(d) {
-                let n = periodic_cells(periodic.length[d], support);
-                assert!(
-                    n >= MIN_PERIODIC_CELLS,
-                    "a period of {} m holds {n} cells of 2h = {support} m",
-                    periodic.length[d]
-                );
+                let n = periodic.cells(d, support).unwrap_or_else(|e| panic!("{e}"));
                 size[d] = periodic.length[d] / n as f64;
                 n
             } else {
@@ -427,16 +422,6 @@ impl Default for NearList {
 #[derive(Clone, Copy)]
 #[repr(align(64))]
 struct Packed(Side);
-
-/// Fewest cells of 2h a period may hold: the 3 x 3 stencil must not see
-/// a cell twice, and the nearest image of a neighbour must be the only
-/// one within the support.
-pub const MIN_PERIODIC_CELLS: usize = 3;
-
-/// Whole cells of at least `support` in a period of `length`.
-pub fn periodic_cells(length: f64, support: f64) -> usize {
-    (length / support).floor() as usize
-}
 
 /// Smagorinsky constant and Blin's CI of the SPS model (DualSPHysics).
 const SPS_CS: f64 = 0.12;

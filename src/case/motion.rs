@@ -1133,8 +1133,8 @@ mod tests {
 pub(super) struct PaddleSpec {
     /// `<mkbound value>`.
     mk: u32,
-    /// The `<piston>` element, for messages.
-    el: Element,
+    /// Source line of `<piston>`, for messages.
+    line: usize,
     /// `<start value>` \[s\].
     start: f64,
     /// `<duration value>` \[s\] (None: to the end of the run).
@@ -1279,10 +1279,7 @@ pub(super) fn parse_wavepaddles(cx: &Ctx, w: &Element, gravity: [f64; 2], warnin
         }
         out.push(PaddleSpec {
             mk: mk as u32,
-            el: Element {
-                children: Vec::new(),
-                ..p.clone()
-            },
+            line: p.line,
             start,
             duration,
             piston: WavePiston::new(dir, height, period, depth, g, phase, ramp * period),
@@ -1301,8 +1298,10 @@ pub(super) fn parse_wavepaddles(cx: &Ctx, w: &Element, gravity: [f64; 2], warnin
 pub(super) fn apply_paddles(cx: &Ctx, motion: &mut [MotionObject], paddles: &[PaddleSpec]) -> R<()> {
     for p in paddles {
         let Some(o) = motion.iter_mut().find(|o| o.mk == p.mk) else {
-            return Err(cx.err(
-                &p.el,
+            return Err(CaseError::at(
+                cx.file,
+                p.line,
+                "piston",
                 format!(
                     "mkbound = {}: a paddle's particles must be a moving group of <motion>, as in DualSPHysics: add <objreal ref=\"{}\"><begin mov=\"1\" start=\"0\" /><mvnull id=\"1\" /></objreal>",
                     p.mk, p.mk
@@ -1310,8 +1309,10 @@ pub(super) fn apply_paddles(cx: &Ctx, motion: &mut [MotionObject], paddles: &[Pa
             ));
         };
         if !matches!(o.moves[o.first].kind, MoveKind::Null) {
-            return Err(cx.err(
-                &p.el,
+            return Err(CaseError::at(
+                cx.file,
+                p.line,
+                "piston",
                 format!(
                     "mkbound = {}: the group moves by its <objreal> (line {}) and by this paddle: give the <objreal> only an <mvnull>",
                     p.mk, o.line

@@ -6,7 +6,6 @@
 
 use super::run::BackendChoice;
 use super::run::{process_cpu_seconds, RunOptions, RunSummary};
-use crate::backend::cpu_fluid::{periodic_cells, MIN_PERIODIC_CELLS};
 use crate::backend::cpu_fluid::{CpuFluid, FluidKind, FluidSettings};
 use crate::backend::fluid::{FluidBackend, FluidState};
 use crate::backend::gpu::fluid::GpuFluid;
@@ -103,14 +102,11 @@ pub fn resolve(case: &Case, f: &FluidSetup, all: &CaseParticles) -> Result<Fluid
         (domain.0[d], domain.1[d]) = (lo, hi);
         periodic.origin[d] = lo;
         periodic.length[d] = hi - lo;
-        let cells = periodic_cells(hi - lo, 2.0 * h);
-        if cells < MIN_PERIODIC_CELLS {
-            let (axis, key) = if d == 0 { ("x", "XPeriodicInc") } else { ("z", "ZPeriodicInc") };
+        if let Err(e) = periodic.cells(d, 2.0 * h) {
+            let key = ["XPeriodicInc", "ZPeriodicInc"][d];
             return Err(format!(
-                "{}: <parameter key=\"{key}...\">: the period along {axis} ({:.4e} m, the particles' extent plus dp) holds {cells} cells of 2h = {:.4e} m; a period needs at least {MIN_PERIODIC_CELLS} (lengthen it or refine dp)",
-                case.file,
-                hi - lo,
-                2.0 * h
+                "{}: <parameter key=\"{key}...\">: {e} (the period is the particles' extent plus dp: lengthen it or refine dp)",
+                case.file
             ));
         }
     }
@@ -943,7 +939,7 @@ pub fn log_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidReso
             ["x", "z"][d],
             r.periodic.origin[d],
             r.periodic.origin[d] + l,
-            periodic_cells(l, 2.0 * r.h)
+            r.periodic.cells(d, 2.0 * r.h).unwrap_or(0)
         );
     }
     if let Some(s) = f.options.shifting {

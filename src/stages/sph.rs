@@ -622,7 +622,27 @@ pub struct Periodic {
     pub length: [f64; 2],
 }
 
+/// Fewest cells of 2h a period may hold: the 3 x 3 stencil must not see
+/// a cell twice, and the nearest image of a neighbour must be the only
+/// one within the support.
+pub const MIN_PERIODIC_CELLS: usize = 3;
+
 impl Periodic {
+    /// The whole cells of at least `support` that the period along axis
+    /// `d` holds (the cell grid of both backends); `Err` saying so when
+    /// they are fewer than [`MIN_PERIODIC_CELLS`].
+    pub fn cells(&self, d: usize, support: f64) -> Result<usize, String> {
+        let n = (self.length[d] / support).floor() as usize;
+        if n < MIN_PERIODIC_CELLS {
+            return Err(format!(
+                "the period along {} ({:.4e} m) holds {n} cells of 2h = {support:.4e} m; a period needs at least {MIN_PERIODIC_CELLS}",
+                ["x", "z"][d],
+                self.length[d]
+            ));
+        }
+        Ok(n)
+    }
+
     /// Not periodic along any axis (the default).
     pub const NONE: Periodic = Periodic {
         origin: [0.0; 2],

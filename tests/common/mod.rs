@@ -262,7 +262,7 @@ pub fn taylor_green(
     let dp = l / n as f64;
     let h = 1.5 * dp;
     // The flow relative to the drift sets the Mach number (Galilean invariance).
-    let c0 = 10.0 * u.max(drift[0].hypot(drift[1]) * (u == 0.0) as u8 as f64);
+    let c0 = 10.0 * if u > 0.0 { u } else { drift[0].hypot(drift[1]) };
     let eos = Tait::new(1000.0, 7.0, c0);
     let set = FluidSettings {
         sph: SphConstants {

@@ -148,15 +148,7 @@ impl GpuFluid {
             if set.periodic.origin[d] != lo[d] || set.periodic.length[d] != hi[d] - lo[d] {
                 return Err("GpuFluid: a period must span the domain along its axis".into());
             }
-            nxz[d] = crate::backend::cpu_fluid::periodic_cells(set.periodic.length[d], size);
-            if nxz[d] < crate::backend::cpu_fluid::MIN_PERIODIC_CELLS {
-                return Err(format!(
-                    "a period of {} m holds {} cells of 2h = {size} m; a period needs at least {}",
-                    set.periodic.length[d],
-                    nxz[d],
-                    crate::backend::cpu_fluid::MIN_PERIODIC_CELLS
-                ));
-            }
+            nxz[d] = set.periodic.cells(d, size)?;
         }
         let ncells = nxz[0] * nxz[1];
         let lim = &ctx.limits;
