@@ -1564,3 +1564,102 @@ fn bad_wave_paddles() {
         ],
     );
 }
+
+/// mDBC input (`xml_cases/poiseuille/PoiseuilleMdbc_Def.xml` edited): each
+/// refusal one line naming the file, the line and what was expected.
+#[test]
+fn bad_mdbc() {
+    const P: &str = include_str!("../xml_cases/poiseuille/PoiseuilleMdbc_Def.xml");
+    let plane = r#"<normal x="0" y="0" z="1" />"#;
+    let slip = r#"<parameter key="SlipMode" value="2" comment="no-slip" />"#;
+    assert!(P.contains(plane) && P.contains(slip));
+    for (test, from, to, says) in [
+        (
+            "mdbc/freeslip",
+            slip,
+            r#"<parameter key="SlipMode" value="3" />"#,
+            "SlipMode = 3: free slip is not offered",
+        ),
+        (
+            "mdbc/slip_word",
+            slip,
+            r#"<parameter key="SlipMode" value="sticky" />"#,
+            "SlipMode = 'sticky': expected 1 (vel0), 2 (noslip), 3 (freeslip)",
+        ),
+        (
+            "mdbc/threshold",
+            slip,
+            r#"<parameter key="MdbcThreshold" value="-1" />"#,
+            "MdbcThreshold = -1: expected a kernel sum of at least 0",
+        ),
+        (
+            "mdbc/nopenetration",
+            slip,
+            r#"<parameter key="NoPenetration" value="1" />"#,
+            "NoPenetration = 1: the penetration control",
+        ),
+        (
+            "mdbc/zero_normal",
+            plane,
+            r#"<normal x="0" y="0" z="0" />"#,
+            "the normal is the zero vector",
+        ),
+        (
+            "mdbc/normal_y",
+            plane,
+            r#"<normal x="0" y="1" z="1" />"#,
+            "y must be 0: this version is 2D",
+        ),
+        (
+            "mdbc/mk",
+            r#"<boundnormal_plane mkbound="0""#,
+            r#"<boundnormal_plane mkbound="7""#,
+            "mkbound = '7': no <setmkbound mk=\"7\"> draws walls of group 7",
+        ),
+        (
+            "mdbc/mk_list",
+            r#"<boundnormal_plane mkbound="0""#,
+            r#"<boundnormal_plane mkbound="0-x""#,
+            "mkbound = '0-x': expected the mk of <setmkbound> groups, as a list like 1 or 0,2-4",
+        ),
+        (
+            "mdbc/cylinder",
+            r#"<boundnormal_plane mkbound="0""#,
+            r#"<boundnormal_cylinder mkbound="0"/><boundnormal_plane mkbound="0""#,
+            "<boundnormal_cylinder> is a 3D shape",
+        ),
+        (
+            "mdbc/maxdisth",
+            plane,
+            r#"<normal x="0" y="0" z="1" /><maxdisth v="-2" />"#,
+            "v = -2 must not be negative",
+        ),
+    ] {
+        assert!(P.contains(from), "{test}: {from}");
+        let text = P.replacen(from, to, 1);
+        let (input, _, line) = gencase_fails(test, "bad.xml", &text, &[]);
+        assert_says(&line, &[&at(&input, line_of(&text, to)), says]);
+    }
+    // Boundary 2 without normals; normals on a moving wall.
+    let bare = {
+        let a = P.find("<initialize>").unwrap();
+        let b = P.find("</initialize>").unwrap() + "</initialize>".len();
+        format!("{}{}", &P[..a], &P[b..])
+    };
+    let (input, _, line) = gencase_fails("mdbc/no_normals", "bad.xml", &bare, &[]);
+    assert_says(
+        &line,
+        &[
+            &input.display().to_string(),
+            "Boundary = 2 (mDBC) needs the walls' normals",
+            "<boundnormal_plane>",
+        ],
+    );
+    let moving = P.replacen(
+        "</casedef>",
+        r#"<motion><objreal ref="1"><begin mov="1" start="0" /><mvrect id="1" duration="1"><vel x="0.001" y="0" z="0" /></mvrect></objreal></motion></casedef>"#,
+        1,
+    );
+    let (_, _, line) = gencase_fails("mdbc/moving", "bad.xml", &moving, &[]);
+    assert_says(&line, &["mkbound 1 moves (<motion>)", "fixed walls only"]);
+}

@@ -944,6 +944,42 @@ fn poiseuille_flow_between_periodic_plates_follows_morris() {
     );
 }
 
+/// Poiseuille flow between mDBC no-slip plates
+/// (`xml_cases/poiseuille/PoiseuilleMdbc_Def.xml`: the Poiseuille case with
+/// `Boundary 2`, `SlipMode 2` and a `<boundnormal_plane>` per plate, the
+/// boundary half a dp past each plate's last layer, at z = 0 and z = L).
+/// The DBC walls of the same case slip, so that the flow runs 13 % (L/20)
+/// and 7.3 % (L/40) ahead of Morris' solution; with mDBC the wall
+/// particles take the density and the mirrored velocity of the fluid at
+/// their ghost nodes and the flow meets the no-slip solution. Measured
+/// (2026-12-22): centre -1.75 % at L/20, -0.18 % at L/40; profile over
+/// [L/4, 3L/4] within 2.8 % and 0.74 %. Asserted: the centre within 3 %
+/// and 0.6 %, the profile within 4 % and 1.5 %, the L/40 centre error below
+/// a fifth of the L/20 one's, and the flow no longer ahead of the solution.
+#[test]
+fn poiseuille_flow_between_mdbc_no_slip_plates_meets_morris() {
+    let reference = csv(&root().join("xml_cases/poiseuille/reference.csv"));
+    let case = "xml_cases/poiseuille/PoiseuilleMdbc_Def.xml";
+    let (r20, r40) = (
+        channel(case, "PoiseuilleMdbc", &reference, 20),
+        channel(case, "PoiseuilleMdbc", &reference, 40),
+    );
+    assert!(r20.centre.abs() < 0.03, "L/20: centre off by {}", r20.centre);
+    assert!(r40.centre.abs() < 0.006, "L/40: centre off by {}", r40.centre);
+    assert!(
+        r40.centre.abs() < 0.2 * r20.centre.abs(),
+        "the error falls with dp: {} then {}",
+        r20.centre,
+        r40.centre
+    );
+    assert!(r20.profile < 0.04, "L/20: profile off by {}", r20.profile);
+    assert!(r40.profile < 0.015, "L/40: profile off by {}", r40.profile);
+    assert!(
+        r20.centre <= 0.0 && r40.centre <= 0.0,
+        "no-slip walls: the flow is not ahead of the solution"
+    );
+}
+
 /// Couette flow (`xml_cases/poiseuille/Couette_Def.xml`): the upper plate
 /// slides at U = 1 mm/s along the channel periodic in x, so its particles
 /// leave the period and come back at its other end (1.6 periods by 0.8 s;

@@ -70,6 +70,7 @@ fn dam_break(dp: f64, col: (f64, f64), kernel: KernelKind, viscosity: Viscosity,
         shifting: None,
         damping: Default::default(),
         periodic: Default::default(),
+        mdbc: None,
     };
     let (mut kind, mut pos) = (Vec::new(), Vec::new());
     let wall0 = 3.0 * dp; // inner face of the left and bottom walls
@@ -991,5 +992,107 @@ fn periodic_vortex_crossing_both_ends_matches_on_both_backends() {
         );
         assert!(ep < tol && er < 1e-6, "{integrator:?}: positions {ep:.2e} dp, densities {er:.2e}");
         assert!((ke_g / ke_c - 1.0).abs() < 1e-5, "{integrator:?}: kinetic energy {ke_g} vs {ke_c}");
+    }
+}
+
+/// The ghost-node vectors (x_g - x_b) of the walls of [`dam_break`]: the
+/// bottom layers (z < 3 dp) to the floor's boundary z = 3 dp, the side
+/// walls to x = 3 dp and to the right wall's inner face, doubled.
+fn dam_break_normals(s: &Scene) -> Vec<[f64; 2]> {
+    let dp = s.set.dp;
+    let right = s.set.domain.1[0] - 3.0 * dp;
+    (0..s.pos.len())
+        .map(|i| {
+            if s.kind[i] != FluidKind::Bound {
+                return [0.0; 2];
+            }
+            let p = s.pos[i];
+            if p[1] < 3.0 * dp {
+                [0.0, 2.0 * (3.0 * dp - p[1])]
+            } else if p[0] < 3.0 * dp {
+                [2.0 * (3.0 * dp - p[0]), 0.0]
+            } else {
+                [2.0 * (right - p[0]), 0.0]
+            }
+        })
+        .collect()
+}
+
+/// mDBC (`kernels/sph_mdbc.wgsl` against `CpuFluid::mdbc_correct`) on the
+/// shaken dam break, vel=0 and no-slip: after one interaction the walls'
+/// densities (and no-slip velocities) and the fluid's forces agree, and
+/// the correction changes the walls' densities by far more than the
+/// tolerance (against DBC); then 60 steps of both integrators agree as the
+/// DBC runs do.
+#[test]
+fn mdbc_walls_match_on_both_backends() {
+    use lpmsph::stages::sph::{Mdbc, SlipMode};
+    let Some(ctx) = gpu() else { return };
+    let (s0, vel) = shaken_dam_break(21);
+    let normals = dam_break_normals(&s0);
+    let walls: Vec<usize> = (0..s0.pos.len()).filter(|&i| normals[i] != [0.0; 2]).collect();
+    for slip in [SlipMode::Vel0, SlipMode::NoSlip] {
+        let mut s = s0.clone();
+        s.set.mdbc = Some(Mdbc { slip, threshold: 0.0 });
+        let mut c = cpu_fluid(&s);
+        c.vel = vel.clone();
+        c.set_normals(normals.clone());
+        let mut g = gpu_fluid(ctx.clone(), &s);
+        g.set_velocities(&vel).unwrap();
+        g.set_normals(&normals).unwrap();
+        let (tc, tg) = (c.interaction_terms(), g.interaction_terms().unwrap());
+        let (cs, gs) = (FluidState::of_cpu(&c), g.read_state());
+        // The walls' densities against DBC's (the scene's own).
+        let moved = walls.iter().map(|&i| (cs.rho[i] - s.rho[i]).abs()).fold(0.0, f64::max);
+        let er = walls.iter().map(|&i| (cs.rho[i] - gs.rho[i]).abs() / cs.rho[i]).fold(0.0, f64::max);
+        let vmax = walls.iter().map(|&i| cs.vel[i][0].hypot(cs.vel[i][1])).fold(0.0, f64::max);
+        let ev = walls
+            .iter()
+            .map(|&i| (cs.vel[i][0] - gs.vel[i][0]).hypot(cs.vel[i][1] - gs.vel[i][1]))
+            .fold(0.0, f64::max);
+        let fluid = |i: usize| s.kind[i] == FluidKind::Fluid;
+        let (ea, sa) = rel_err(&tg, &tc, &[0, 1], fluid);
+        println!(
+            "mDBC {slip:?}: {} walls corrected: densities moved up to {moved:.3} kg/m^3 from DBC's, GPU within {er:.2e} relative; wall velocities up to {vmax:.3} m/s, GPU within {ev:.2e} m/s; fluid acc within {ea:.2e} of {sa:.3e} m/s^2",
+            walls.len()
+        );
+        assert!(
+            moved > 1e4 * er * 1000.0,
+            "{slip:?}: the correction moved the densities by {moved} only"
+        );
+        assert!(er < 3e-7, "{slip:?}: wall densities differ by {er:.2e}");
+        assert!(ea < 2e-6, "{slip:?}: fluid accelerations differ by {ea:.2e}");
+        match slip {
+            SlipMode::Vel0 => assert_eq!(vmax, 0.0, "vel=0 keeps the walls at rest"),
+            SlipMode::NoSlip => assert!(vmax > 0.1 && ev < 1e-5 * vmax, "no-slip velocities {vmax} differ by {ev:.2e}"),
+        }
+        for integrator in [Integrator::Symplectic, Integrator::Verlet { steps: 40 }] {
+            let mut s = s.clone();
+            s.set.integrator = integrator;
+            let mut c = cpu_fluid(&s);
+            c.vel = vel.clone();
+            c.set_normals(normals.clone());
+            let mut g = gpu_fluid(ctx.clone(), &s);
+            g.set_velocities(&vel).unwrap();
+            g.set_normals(&normals).unwrap();
+            let steps = 60;
+            for k in 0..steps {
+                let (dc, dg) = (c.step().unwrap(), g.step().unwrap());
+                assert!(
+                    (dg / dc - 1.0).abs() < 1e-5,
+                    "{slip:?} {integrator:?}: dt of step {k}: gpu {dg:e} cpu {dc:e}"
+                );
+            }
+            let (cs, gs) = (FluidState::of_cpu(&c), g.read_state());
+            let (ep, er) = compare_states(&s, &cs, &gs);
+            println!(
+                "mDBC {slip:?}, {integrator:?}: {steps} steps to t = {:.3e} s: positions {ep:.2e} dp, densities {er:.2e}",
+                c.time
+            );
+            assert!(
+                ep < 1e-4 && er < 3e-7,
+                "{slip:?} {integrator:?}: positions {ep:.2e} dp, densities {er:.2e}"
+            );
+        }
     }
 }

@@ -18,7 +18,9 @@
 
 use crate::model::walls::counting_sort;
 pub use crate::stages::sph::Integrator;
-use crate::stages::sph::{in_support, pair, pair_terms, DampingZones, Periodic, ShiftSums, Shifting, Side, SphConstants, Viscosity};
+use crate::stages::sph::{
+    in_support, pair, pair_terms, DampingZones, GhostSums, Mdbc, Periodic, ShiftSums, Shifting, Side, SphConstants, Viscosity,
+};
 use rayon::prelude::*;
 
 /// What kind of particle.
@@ -101,6 +103,13 @@ pub struct FluidSettings {
     /// other across the ends, and no particle leaves the domain that way.
     /// The period spans the domain along that axis.
     pub periodic: Periodic,
+    /// Modified dynamic boundary conditions (DualSPHysics `Boundary 2`;
+    /// None: DBC): the fixed wall particles given a normal
+    /// ([`CpuFluid::set_normals`]) take the density (and, no-slip, the
+    /// velocity) extrapolated from the fluid at their ghost nodes before the
+    /// interaction at the start of each step (Verlet's one, the symplectic
+    /// predictor's: DualSPHysics does not correct again for the corrector).
+    pub mdbc: Option<Mdbc>,
 }
 
 impl FluidSettings {
@@ -164,6 +173,9 @@ pub struct CpuFluid {
     cells: Cells,
     /// The solid dummies are particles solid_range.0..solid_range.1.
     solid_range: (usize, usize),
+    /// mDBC: x_g - x_b of each particle (zero for all but the fixed walls
+    /// with a normal; empty without mDBC normals).
+    normals: Vec<[f64; 2]>,
 }
 
 /// Cell-linked list over the domain, cells of size 2h (along a periodic
@@ -470,6 +482,95 @@ impl CpuFluid {
             solid_range: (first, first + count),
             kind,
             cells,
+            normals: Vec::new(),
+        }
+    }
+
+    /// mDBC: the vector from each particle to its ghost node, x_g - x_b
+    /// (twice the vector to the boundary; zero: a DBC particle). Only fixed
+    /// walls ([`FluidKind::Bound`]) may have one; used with
+    /// [`FluidSettings::mdbc`].
+    ///
+    /// # Panics
+    /// When there is not one entry per particle, or a particle other than a
+    /// fixed wall has a non-zero normal.
+    pub fn set_normals(&mut self, normals: Vec<[f64; 2]>) {
+        assert_eq!(normals.len(), self.len(), "one normal per particle");
+        assert!(
+            normals
+                .iter()
+                .zip(&self.kind)
+                .all(|(n, k)| *n == [0.0; 2] || *k == FluidKind::Bound),
+            "only fixed walls take mDBC normals"
+        );
+        self.normals = normals;
+    }
+
+    /// The mDBC ghost-node vectors (empty without them).
+    pub fn normals(&self) -> &[[f64; 2]] {
+        &self.normals
+    }
+
+    /// mDBC ([`Mdbc`]): every fixed wall particle with a normal takes the
+    /// density (and, no-slip, the velocity) extrapolated from the fluid at
+    /// its ghost node; the cell list must hold the current positions.
+    fn mdbc_correct(&mut self) {
+        let Some(m) = self.set.mdbc else { return };
+        if self.normals.is_empty() {
+            return;
+        }
+        let this = &*self;
+        let k = &this.set.sph.kernel;
+        let rho0 = this.set.sph.eos.rho0;
+        let periodic = this.set.periodic.any();
+        let sup2 = k.support() * k.support();
+        let out: Vec<Option<(f64, [f64; 2])>> = (0..this.len())
+            .into_par_iter()
+            .with_min_len(256)
+            .map(|i| {
+                let n = this.normals[i];
+                if n == [0.0; 2] || !this.is_active(i) {
+                    return None;
+                }
+                let p = this.pos[i];
+                let mut g = [p[0] + n[0], p[1] + n[1]];
+                let mut s = GhostSums::default();
+                let mut add = |j: usize, g: [f64; 2]| {
+                    if this.kind[j] != FluidKind::Fluid {
+                        return;
+                    }
+                    let pj = if periodic {
+                        this.set.periodic.image(g, this.pos[j])
+                    } else {
+                        this.pos[j]
+                    };
+                    let d = [g[0] - pj[0], g[1] - pj[1]];
+                    let r2 = d[0] * d[0] + d[1] * d[1];
+                    // A fluid particle on the node itself counts (W(0), no
+                    // gradient): on a lattice the ghost of the first wall
+                    // layer falls on the first fluid layer.
+                    if r2 >= sup2 {
+                        return;
+                    }
+                    let r = r2.sqrt();
+                    let rj = this.rho[j];
+                    s.add(this.mass[j] / rj, rj - rho0, this.vel[j], d, k.w(r), k.f(r));
+                };
+                if periodic {
+                    g = this.set.periodic.wrap(g);
+                    this.cells.for_in_support::<true>(&this.pos, g, |j| add(j, g));
+                } else {
+                    this.cells.for_in_support::<false>(&this.pos, g, |j| add(j, g));
+                }
+                // Fixed walls: v_wall = 0.
+                s.finish(&m, n, rho0, [0.0; 2])
+            })
+            .collect();
+        for (i, o) in out.into_iter().enumerate() {
+            if let Some((r, v)) = o {
+                self.rho[i] = r;
+                self.vel[i] = v;
+            }
         }
     }
 
@@ -824,10 +925,14 @@ impl CpuFluid {
     /// strain rates, then forces), into the particles' buffers, with the
     /// shifting sums when the case shifts and `with_shift` (the symplectic
     /// predictor's interaction goes without: the corrector's sums move the
-    /// particles).
-    fn interact(&mut self, with_shift: bool) {
+    /// particles); `mdbc`: first the mDBC walls' correction (the interaction
+    /// at the start of a step).
+    fn interact(&mut self, with_shift: bool, mdbc: bool) {
         let excluded = &self.excluded;
         self.cells.build(&self.pos, |i| excluded[i].is_none());
+        if mdbc {
+            self.mdbc_correct();
+        }
         let eos = self.set.sph.eos;
         let mut sides = std::mem::take(&mut self.sides);
         sides.resize(self.len(), Packed(Side::new([0.0; 2], [0.0; 2], 1.0, 0.0, 0.0)));
@@ -920,7 +1025,7 @@ impl CpuFluid {
     /// acceleration the pair gives them). The twin of
     /// `GpuFluid::interaction_terms`.
     pub fn interaction_terms(&mut self) -> Vec<[f64; 4]> {
-        self.interact(true);
+        self.interact(true, true);
         let sps = matches!(self.set.sph.viscosity, Viscosity::LaminarSps(_));
         (0..self.len())
             .map(|i| {
@@ -1032,7 +1137,7 @@ impl CpuFluid {
     /// receive dt times the fluid's force at n. Shifting moves the new fluid
     /// positions; damping zones reduce the new fluid velocities there.
     fn verlet_step(&mut self, choose: impl FnOnce(f64) -> f64, every: u32) -> Result<f64, String> {
-        self.interact(true);
+        self.interact(true, true);
         let dt_var = self.checked_dt()?;
         let dt = choose(dt_var).min(dt_var);
         self.add_impulse(dt);
@@ -1090,7 +1195,7 @@ impl CpuFluid {
     /// The symplectic step ([`Integrator::Symplectic`]); the corrector
     /// shifts the new fluid positions and damps the new velocities there.
     fn symplectic_step(&mut self, choose: impl FnOnce(f64) -> f64) -> Result<f64, String> {
-        self.interact(false);
+        self.interact(false, true);
         let dt_var = self.checked_dt()?;
         let dt = choose(dt_var).min(dt_var);
         // The start of the step, in buffers kept from step to step.
@@ -1117,7 +1222,7 @@ impl CpuFluid {
                 FluidKind::Bound => self.rho[i] = self.rho[i].max(rho_floor),
             }
         }
-        self.interact(true);
+        self.interact(true, false);
         self.add_impulse(dt);
         // Corrector.
         for i in 0..self.len() {
@@ -1412,6 +1517,7 @@ mod tests {
             shifting: None,
             damping: DampingZones::default(),
             periodic: Periodic::NONE,
+            mdbc: None,
         };
         let mut seed = 12345u64;
         let mut rnd = move || {
@@ -1451,7 +1557,7 @@ mod tests {
     /// Forces of `f` at its current state from the neighbour lists (the
     /// interaction) and from a search of the cells, per particle, as bits.
     fn listed_and_searched(f: &mut CpuFluid) -> (Vec<[u64; 4]>, Vec<[u64; 4]>) {
-        f.interact(true);
+        f.interact(true, true);
         assert!(
             (0..f.len()).any(|i| f.kind[i] == FluidKind::Fluid && f.tau[i] != [0.0; 3]),
             "the SPS stresses are exercised"
@@ -1503,7 +1609,7 @@ mod tests {
     #[test]
     fn a_full_list_falls_back_to_the_search() {
         let mut f = stirred_block();
-        f.interact(true);
+        f.interact(true, true);
         let i = 210; // inside the block
         let (mut js, mut fs) = (vec![0u32; 64], vec![0.0; 64]);
         let (tau, n) = f.sps_tau_of(i, &mut js, &mut fs);
@@ -1543,6 +1649,7 @@ mod tests {
             shifting: None,
             damping: DampingZones::default(),
             periodic: Periodic::NONE,
+            mdbc: None,
         };
         let mut f = CpuFluid::new(set, vec![FluidKind::Fluid], vec![[0.5, 0.9]], vec![1000.0], vec![1e-3]);
         let dt = 0.2 * (1.5 * dp / g).sqrt().min(1.5 * dp / 20.0);

@@ -125,6 +125,7 @@ fn dam_break(n: usize, integrator: Integrator, shifting: bool) -> (FluidSettings
         }),
         damping: Default::default(),
         periodic: Default::default(),
+        mdbc: None,
     };
     let (mut kind, mut pos) = (Vec::new(), Vec::new());
     for iz in 0..nz {

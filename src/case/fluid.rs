@@ -8,7 +8,7 @@
 use super::parse::{Ctx, R};
 use super::xml::Element;
 use crate::stages::sph::{
-    DampingZone, DampingZones, DensityDiffusion, Integrator, KernelKind, ShiftMode, Shifting, Viscosity, MAX_DAMPING_ZONES,
+    DampingZone, DampingZones, DensityDiffusion, Integrator, KernelKind, Mdbc, ShiftMode, Shifting, SlipMode, Viscosity, MAX_DAMPING_ZONES,
 };
 
 /// A value that may be given or computed (`auto="true"` or absent).
@@ -106,6 +106,9 @@ pub struct SphOptions {
     /// 2 / nofixed, 3 / full; `ShiftCoef`, default -2; `ShiftTFS`, default
     /// 0, no free-surface threshold).
     pub shifting: Option<Shifting>,
+    /// Modified DBC (`Boundary`: 1 / dbc, the default; 2 / mdbc, with
+    /// `SlipMode` 1 / vel0 or 2 / noslip and `MdbcThreshold`, default 0).
+    pub mdbc: Option<Mdbc>,
 }
 
 impl Default for SphOptions {
@@ -123,17 +126,21 @@ impl Default for SphOptions {
             integrator: Integrator::Symplectic,
             step_algorithm_given: false,
             shifting: None,
+            mdbc: None,
         }
     }
 }
 
 /// The `<parameters>` keys of the fluid's SPH options (StepAlgorithm,
 /// Kernel, viscosity, density diffusion, DtMin, exclusion limits).
-pub const SPH_KEYS: [&str; 29] = [
+pub const SPH_KEYS: [&str; 32] = [
     "SavePosDouble",
     "PosDouble",
     "Boundary",
     "SlipMode",
+    "MdbcThreshold",
+    "MdbcFastSingle",
+    "NoPenetration",
     "MinFluidStop",
     "WrnPartsOut",
     "IncZ",
@@ -160,6 +167,293 @@ pub const SPH_KEYS: [&str; 29] = [
     "RhopOutMax",
     "PartsOutMax",
 ];
+
+/// Where an mDBC normal operation takes the boundary from
+/// (DualSPHysics' `<special><initialize>` `boundnormal_*`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum NormalShape {
+    /// `<boundnormal_set>`: every particle the same vector to the
+    /// boundary, `<normal x z>` \[m\].
+    Set {
+        /// The vector from each particle to the boundary \[m\].
+        normal: [f64; 2],
+    },
+    /// `<boundnormal_plane>`: the boundary is the line through `point`
+    /// (or, `<point auto="true">`, past the group's outermost particles by
+    /// `<limitdist vdp>` times dp, default 0.5) with the unit normal
+    /// `<normal>` pointing into the fluid; particles further than
+    /// `<maxdisth v>` h (default 2; 0: no limit) from it get no normal.
+    Plane {
+        /// A point of the line, None for `auto`.
+        point: Option<[f64; 2]>,
+        /// `limitdist` \[dp\] of the automatic point.
+        limitdist: f64,
+        /// Unit normal (x, z) towards the fluid.
+        normal: [f64; 2],
+        /// Largest distance to the boundary \[h\] (0: none).
+        maxdisth: f64,
+    },
+    /// `<boundnormal_sphere>` (in 2D a circle in x-z): the boundary is the
+    /// circle of `<center>` and `<radius>`; `<inside v="true">`: the wall
+    /// particles lie inside it (a body), else outside (a round tank).
+    Sphere {
+        /// Centre (x, z) \[m\].
+        center: [f64; 2],
+        /// Radius \[m\].
+        radius: f64,
+        /// The wall particles lie inside the circle.
+        inside: bool,
+        /// Largest distance to the boundary \[h\] (0: none).
+        maxdisth: f64,
+    },
+}
+
+/// One mDBC normal operation of `<special><initialize>`: the wall
+/// particles of its groups (within `<onlypos>`) get the vector to the
+/// boundary that `shape` gives; later operations overwrite earlier ones
+/// on the particles they select, as in DualSPHysics. The ghost node of a
+/// particle lies twice that vector away.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NormalOp {
+    /// Source line, for messages.
+    pub line: usize,
+    /// The `<setmkbound>` groups (`mkbound="1,3-4"`).
+    pub mk: Vec<u32>,
+    /// `<onlypos><posmin/><posmax/>`: only particles inside this box.
+    pub onlypos: Option<([f64; 2], [f64; 2])>,
+    /// The boundary's shape.
+    pub shape: NormalShape,
+}
+
+impl NormalOp {
+    /// Writes into `normal` the vector from each selected wall particle
+    /// (`pos`, `mk`) to the boundary (zero beyond `maxdisth` h), with the
+    /// smoothing length `h` and spacing `dp`.
+    pub fn apply(&self, pos: &[[f64; 2]], mk: &[u32], h: f64, dp: f64, normal: &mut [[f64; 2]]) {
+        let inside = |p: [f64; 2]| {
+            self.onlypos
+                .is_none_or(|(lo, hi)| p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1])
+        };
+        let maxdist = |m: f64| if m > 0.0 { m * h } else { f64::INFINITY };
+        for &group in &self.mk {
+            let sel: Vec<usize> = (0..pos.len()).filter(|&i| mk[i] == group && inside(pos[i])).collect();
+            if sel.is_empty() {
+                continue;
+            }
+            match self.shape {
+                NormalShape::Set { normal: n } => sel.iter().for_each(|&i| normal[i] = n),
+                NormalShape::Plane {
+                    point,
+                    limitdist,
+                    normal: n,
+                    maxdisth,
+                } => {
+                    // The line's point: given, or past the group's
+                    // outermost particle along n by limitdist dp.
+                    let point = point.unwrap_or_else(|| {
+                        let far = sel
+                            .iter()
+                            .map(|&i| pos[i][0] * n[0] + pos[i][1] * n[1])
+                            .fold(f64::NEG_INFINITY, f64::max);
+                        let lim = far + limitdist * dp;
+                        [lim * n[0], lim * n[1]]
+                    });
+                    let md = maxdist(maxdisth);
+                    for &i in &sel {
+                        let p = pos[i];
+                        let dist = (point[0] - p[0]) * n[0] + (point[1] - p[1]) * n[1];
+                        normal[i] = if dist.abs() < md { [dist * n[0], dist * n[1]] } else { [0.0; 2] };
+                    }
+                }
+                NormalShape::Sphere {
+                    center,
+                    radius,
+                    inside: body,
+                    maxdisth,
+                } => {
+                    let md = maxdist(maxdisth);
+                    for &i in &sel {
+                        let p = pos[i];
+                        let d = [p[0] - center[0], p[1] - center[1]];
+                        let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
+                        let to_surface = radius - r;
+                        let ok = r > 0.0
+                            && if body {
+                                to_surface > 0.0 && to_surface <= md
+                            } else {
+                                to_surface < 0.0 && -to_surface <= md
+                            };
+                        normal[i] = if ok {
+                            [d[0] / r * to_surface, d[1] / r * to_surface]
+                        } else {
+                            [0.0; 2]
+                        };
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Reads DualSPHysics' `<special><initialize>`: the mDBC normal
+/// operations (`boundnormal_set`, `boundnormal_plane`,
+/// `boundnormal_sphere`) on the wall groups `bound_mks`. Fluid velocities
+/// are given in `<initials>` here.
+pub(super) fn parse_initialize(cx: &Ctx, el: &Element, bound_mks: &[u32]) -> R<Vec<NormalOp>> {
+    cx.check(
+        el,
+        &["active"],
+        &[
+            "boundnormal_set",
+            "boundnormal_plane",
+            "boundnormal_sphere",
+            "boundnormal_cylinder",
+            "fluidvelocity",
+        ],
+    )?;
+    if !cx.bool_attr(el, "active", true)? {
+        return Ok(Vec::new());
+    }
+    let mut ops = Vec::new();
+    for e in &el.children {
+        if !cx.bool_attr(e, "active", true)? {
+            continue;
+        }
+        let own: &[&str] =
+            match e.name.as_str() {
+                "fluidvelocity" => return Err(cx.err(
+                    e,
+                    "<fluidvelocity> is not read here: give the initial velocity of a fluid group in <casedef><initials><velocity mkfluid>"
+                        .into(),
+                )),
+                "boundnormal_cylinder" => {
+                    return Err(cx.err(
+                        e,
+                        "<boundnormal_cylinder> is a 3D shape: in 2D (x-z) give a <boundnormal_sphere> (a circle) or <boundnormal_plane>"
+                            .into(),
+                    ))
+                }
+                "boundnormal_set" => &["normal"],
+                "boundnormal_plane" => &["point", "limitdist", "normal", "maxdisth"],
+                _ => &["center", "radius", "inside", "maxdisth"],
+            };
+        let mut children = vec!["onlypos"];
+        children.extend_from_slice(own);
+        cx.check(e, &["mkbound", "active", "comment"], &children)?;
+        let mk = parse_mk_list(cx, e, bound_mks)?;
+        let onlypos = match cx.one_child(e, "onlypos")? {
+            None => None,
+            Some(o) => {
+                cx.check(o, &["comment"], &["posmin", "posmax"])?;
+                let lo = cx.one_child(o, "posmin")?.map(|p| cx.point(p, &["comment"])).transpose()?;
+                let hi = cx.one_child(o, "posmax")?.map(|p| cx.point(p, &["comment"])).transpose()?;
+                Some((lo.unwrap_or([f64::NEG_INFINITY; 2]), hi.unwrap_or([f64::INFINITY; 2])))
+            }
+        };
+        let v = |name: &str, default: f64| -> R<f64> {
+            match cx.one_child(e, name)? {
+                None => Ok(default),
+                Some(c) => {
+                    cx.check(c, &["v", "vdp", "comment"], &[])?;
+                    let key = if name == "limitdist" { "vdp" } else { "v" };
+                    let x = cx.req_f64(c, key)?;
+                    if !(x >= 0.0) {
+                        return Err(cx.err(c, format!("{key} = {x} must not be negative")));
+                    }
+                    Ok(x)
+                }
+            }
+        };
+        let normal_of = |unit: bool| -> R<[f64; 2]> {
+            let c = cx.req_child(e, "normal")?;
+            let n = cx.point(c, &["comment"])?;
+            if cx.opt_f64(c, "y")?.unwrap_or(0.0) != 0.0 {
+                return Err(cx.err(c, "y must be 0: this version is 2D (x-z), the normal lies in x-z".into()));
+            }
+            let len = (n[0] * n[0] + n[1] * n[1]).sqrt();
+            if !(len > 0.0) {
+                return Err(cx.err(c, "the normal is the zero vector: give its direction (x, z)".into()));
+            }
+            Ok(if unit { [n[0] / len, n[1] / len] } else { n })
+        };
+        let shape = match e.name.as_str() {
+            "boundnormal_set" => NormalShape::Set { normal: normal_of(false)? },
+            "boundnormal_plane" => {
+                let p = cx.req_child(e, "point")?;
+                let point = if cx.bool_attr(p, "auto", false)? {
+                    cx.check(p, &["auto", "comment"], &[])?;
+                    None
+                } else {
+                    Some(cx.point(p, &["auto", "comment"])?)
+                };
+                NormalShape::Plane {
+                    point,
+                    limitdist: v("limitdist", 0.5)?,
+                    normal: normal_of(true)?,
+                    maxdisth: v("maxdisth", 2.0)?,
+                }
+            }
+            _ => {
+                let c = cx.req_child(e, "center")?;
+                let r = cx.req_child(e, "radius")?;
+                cx.check(r, &["v", "comment"], &[])?;
+                let radius = cx.positive(r, "v")?;
+                let i = cx.req_child(e, "inside")?;
+                cx.check(i, &["v", "comment"], &[])?;
+                NormalShape::Sphere {
+                    center: cx.point(c, &["comment"])?,
+                    radius,
+                    inside: cx.bool_attr(i, "v", true)?,
+                    maxdisth: v("maxdisth", 2.0)?,
+                }
+            }
+        };
+        ops.push(NormalOp {
+            line: e.line,
+            mk,
+            onlypos,
+            shape,
+        });
+    }
+    Ok(ops)
+}
+
+/// A DualSPHysics mk list, `mkbound="0,2-4"`, each a `<setmkbound>` group.
+fn parse_mk_list(cx: &Ctx, e: &Element, bound_mks: &[u32]) -> R<Vec<u32>> {
+    let text = cx.req_str(e, "mkbound")?;
+    let bad = || {
+        cx.err(
+            e,
+            format!("mkbound = '{text}': expected the mk of <setmkbound> groups, as a list like 1 or 0,2-4"),
+        )
+    };
+    let mut out = Vec::new();
+    for part in text.split(',').map(str::trim) {
+        let (a, b) = match part.split_once('-') {
+            Some((a, b)) => (
+                a.trim().parse::<u32>().map_err(|_| bad())?,
+                b.trim().parse::<u32>().map_err(|_| bad())?,
+            ),
+            None => {
+                let a = part.parse::<u32>().map_err(|_| bad())?;
+                (a, a)
+            }
+        };
+        if a > b {
+            return Err(bad());
+        }
+        for m in a..=b {
+            if !bound_mks.contains(&m) {
+                return Err(cx.err(
+                    e,
+                    format!("mkbound = '{text}': no <setmkbound mk=\"{m}\"> draws walls of group {m}"),
+                ));
+            }
+            out.push(m);
+        }
+    }
+    Ok(out)
+}
 
 /// Reads the fluid constants of `<constantsdef>` (children other than `<gravity>`).
 pub(super) fn parse_fluid_constants(cx: &Ctx, c: &Element) -> R<FluidConstants> {
@@ -339,15 +633,40 @@ pub(super) fn parse_sph_options<'e>(cx: &Ctx, get: &dyn Fn(&str) -> Option<(&'e 
     for k in ["SavePosDouble", "PosDouble", "RigidAlgorithm", "FtPause", "WrnPartsOut"] {
         num(k)?;
     }
-    if let Some((k, el)) = choice("Boundary", &[("1", "dbc"), ("2", "mdbc")])? {
-        if k == 1 {
+    // Boundary 2: mDBC (English et al. 2022, DualSPHysics 5.0's form).
+    let mdbc = matches!(choice("Boundary", &[("1", "dbc"), ("2", "mdbc")])?, Some((1, _)));
+    let slip = match choice("SlipMode", &[("1", "vel0"), ("2", "noslip"), ("3", "freeslip")])? {
+        None | Some((0, _)) => SlipMode::Vel0,
+        Some((1, _)) => SlipMode::NoSlip,
+        Some((_, el)) => {
             return Err(cx.err(
                 el,
-                "Boundary = 2: modified DBC (mDBC) is not offered here: the walls are DBC (dynamic boundary particles); give 1".into(),
+                "SlipMode = 3: free slip is not offered (DualSPHysics 5.0's mDBC has none; 5.4's is another formulation): give 1 (vel=0) or 2 (no-slip)".into(),
+            ))
+        }
+    };
+    let threshold = match num("MdbcThreshold")? {
+        None => 0.0,
+        Some((v, el)) => {
+            if !(v >= 0.0) {
+                return Err(cx.err(
+                    el,
+                    format!("MdbcThreshold = {v}: expected a kernel sum of at least 0 (0, the default, corrects every wall particle with a normal)"),
+                ));
+            }
+            v
+        }
+    };
+    if let Some((v, el)) = num("NoPenetration")? {
+        if v != 0.0 {
+            return Err(cx.err(
+                el,
+                format!("NoPenetration = {v}: the penetration control of DualSPHysics 5.4's mDBC is not offered: give 0"),
             ));
         }
     }
-    choice("SlipMode", &[("1", "vel0"), ("2", "noslip"), ("3", "freeslip")])?;
+    num("MdbcFastSingle")?;
+    o.mdbc = mdbc.then_some(Mdbc { slip, threshold });
     // DualSPHysics' fixed step: 0 is off.
     if let Some((v, el)) = num("DtFixed")? {
         if v < 0.0 {

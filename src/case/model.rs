@@ -772,6 +772,9 @@ pub struct FluidSetup {
     /// increments. The period along such an axis is the particles' extent
     /// plus dp (their bounds moved out by dp/2), as DualSPHysics takes it.
     pub periodic: [bool; 2],
+    /// mDBC normal operations (DualSPHysics `<special><initialize>`
+    /// `boundnormal_*`), in order; used with `Boundary 2`.
+    pub normals: Vec<super::fluid::NormalOp>,
 }
 
 /// `<parameters><simulationdomain>` (DualSPHysics): each bound of the

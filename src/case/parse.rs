@@ -162,7 +162,7 @@ fn not_offered(name: &str) -> Option<&'static str> {
         "drawline" | "drawlines" | "drawtriangle" | "drawpoint" | "drawpoints" => {
             "not offered here: draw the wall as a <drawbox> one dp thick, or as a <drawpolygon>"
         }
-        "normals" => "mDBC normals are not offered here: the boundaries are DBC (dynamic boundary particles)",
+        "normals" => "mDBC normals from geometry files (<normals><norgeometry>) are not offered here: give them with <execution><special><initialize> <boundnormal_plane>, <boundnormal_sphere> or <boundnormal_set>",
         "setmknextbound" | "setmknextfluid" => "not offered here: give the next mk with <setmkbound mk> / <setmkfluid mk>",
         // DualSPHysics' <special> features.
         "shifting" => "shifting zones are not offered here: switch particle shifting on for the whole fluid with the <parameter> keys Shifting, ShiftCoef and ShiftTFS",
@@ -858,8 +858,14 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
     let mut damping = crate::stages::sph::DampingZones::default();
     let mut paddles = Vec::new();
     let mut paddles_el = None;
+    let mut normal_ops = Vec::new();
+    let mut initialize_el = None;
     if let Some(sp) = cx.one_child(exe, "special")? {
-        cx.check(sp, &[], &["relaxation", "probes", "gauges", "damping", "wavepaddles"])?;
+        cx.check(sp, &[], &["relaxation", "probes", "gauges", "damping", "wavepaddles", "initialize"])?;
+        if let Some(i) = cx.one_child(sp, "initialize")? {
+            normal_ops = super::fluid::parse_initialize(&cx, i, &bound_mks)?;
+            initialize_el = Some(i);
+        }
         if let Some(w) = cx.one_child(sp, "wavepaddles")? {
             paddles = super::motion::parse_wavepaddles(&cx, w, gravity, &mut warnings)?;
             paddles_el = Some(w);
@@ -1058,7 +1064,13 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         let options = super::fluid::parse_sph_options(&cx, &lookup)?;
         // Options that change nothing here, said once.
         for (key, off, why) in [
-            ("SlipMode", None, "it applies to mDBC walls only (these are DBC)"),
+            (
+                "MdbcFastSingle",
+                None,
+                "mDBC is computed in the backend's precision (float64 on the CPU, float32 on the GPU)",
+            ),
+            ("SlipMode", None, "it applies to mDBC walls only (these are DBC: Boundary 1)"),
+            ("MdbcThreshold", None, "it applies to mDBC walls only (these are DBC: Boundary 1)"),
             (
                 "WrnPartsOut",
                 Some("1"),
@@ -1066,6 +1078,9 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             ),
         ] {
             if let Some((el, v)) = map.get(key) {
+                if matches!(key, "SlipMode" | "MdbcThreshold") && options.mdbc.is_some() {
+                    continue;
+                }
                 if off.is_none_or(|o| *v != o) {
                     warnings.push(cx.err(el, format!("{key} = {v} left out: {why}")).to_string());
                 }
@@ -1093,6 +1108,35 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             }
         };
         super::motion::apply_paddles(&cx, &mut motion, &paddles)?;
+        // mDBC normals: on fixed walls, and asked for by Boundary 2.
+        for op in &normal_ops {
+            if let Some(m) = op.mk.iter().find(|m| motion.iter().any(|o| o.mk == **m)) {
+                let e = initialize_el.expect("ops come from <initialize>");
+                let el = e.children.iter().find(|c| c.line == op.line).unwrap_or(e);
+                return Err(cx.err(
+                    el,
+                    format!("mkbound {m} moves (<motion>): mDBC normals are offered on fixed walls only (a moving wall stays DBC)"),
+                ));
+            }
+        }
+        match (options.mdbc.is_some(), normal_ops.is_empty()) {
+            (true, true) => {
+                let (el, _) = map["Boundary"];
+                return Err(cx.err(
+                    el,
+                    "Boundary = 2 (mDBC) needs the walls' normals: give <execution><special><initialize> with a <boundnormal_plane>, <boundnormal_sphere> or <boundnormal_set> per wall group".into(),
+                ));
+            }
+            (false, false) => warnings.push(
+                cx.err(
+                    initialize_el.expect("ops come from <initialize>"),
+                    "the mDBC normals of <initialize> left out: the walls are DBC (give <parameter key=\"Boundary\" value=\"2\"> for mDBC)"
+                        .into(),
+                )
+                .to_string(),
+            ),
+            _ => {}
+        }
         let mut periodic = [false; 2];
         for &(el, axis) in &periodic_keys {
             if !no_solid {
@@ -1107,6 +1151,7 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             periodic[axis] = true;
         }
         Some(FluidSetup {
+            normals: normal_ops,
             periodic,
             motion,
             constants: fluid_constants,
@@ -1127,6 +1172,12 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             return Err(cx.err(
                 w,
                 "<wavepaddles> move boundaries of a fluid, but the geometry draws no fluid (<setmkfluid>)".into(),
+            ));
+        }
+        if let Some(i) = initialize_el {
+            return Err(cx.err(
+                i,
+                "<initialize> gives mDBC normals for the fluid's walls, but the geometry draws no fluid (<setmkfluid>)".into(),
             ));
         }
         if let Some(&(el, _)) = periodic_keys.first() {
@@ -1553,7 +1604,7 @@ mod tests {
         assert!(
             c.warnings
                 .iter()
-                .any(|w| w.contains("SlipMode = 1 left out: it applies to mDBC walls only")),
+                .any(|w| w.contains("SlipMode = 1 left out: it applies to mDBC walls only (these are DBC")),
             "{:?}",
             c.warnings
         );
@@ -1562,7 +1613,7 @@ mod tests {
             (
                 r#"<parameter key="Boundary" value="2" />"#,
                 true,
-                "modified DBC (mDBC) is not offered here",
+                "Boundary = 2 (mDBC) needs the walls' normals",
             ),
             (
                 r#"<parameter key="XPeriodicIncZ" value="0.1" />"#,

@@ -168,6 +168,7 @@ pub fn build(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidResolved
         shifting: f.options.shifting,
         damping: f.damping,
         periodic: r.periodic,
+        mdbc: f.options.mdbc,
     };
     let n = all.fluid.len() + all.walls.len() + all.solid.len();
     let mut kind = Vec::with_capacity(n);
@@ -200,7 +201,26 @@ pub fn build(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidResolved
             fl.vel[i] = v.velocity;
         }
     }
+    if f.options.mdbc.is_some() {
+        fl.set_normals(ghost_vectors(f, all, r.h, dp));
+    }
     fl
+}
+
+/// mDBC: the vector from each fluid-side particle (fluid, walls, solid) to
+/// its ghost node, twice the vector to the boundary that the case's normal
+/// operations give the fixed walls (zero for every other particle).
+pub fn ghost_vectors(f: &FluidSetup, all: &CaseParticles, h: f64, dp: f64) -> Vec<[f64; 2]> {
+    let mut to_boundary = vec![[0.0; 2]; all.walls.len()];
+    for op in &f.normals {
+        op.apply(&all.walls.pos, &all.walls.mk, h, dp, &mut to_boundary);
+    }
+    let nf = all.fluid.len();
+    let mut g = vec![[0.0; 2]; nf + all.walls.len() + all.solid.len()];
+    for (j, n) in to_boundary.iter().enumerate() {
+        g[nf + j] = [2.0 * n[0], 2.0 * n[1]];
+    }
+    g
 }
 
 /// The fluid's outputs: `vtk/PartFluid_NNNN.vtu` (fluid and wall
@@ -579,6 +599,9 @@ fn open_gpu_fluid(cpu: &CpuFluid, choice: BackendChoice) -> Result<Option<GpuFlu
         Err(e) => return fallback(e),
     };
     g.set_velocities(&cpu.vel)?;
+    if cpu.set.mdbc.is_some() {
+        g.set_normals(cpu.normals())?;
+    }
     Ok(Some(g))
 }
 
@@ -944,6 +967,16 @@ pub fn log_fluid(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidReso
     }
     if let Some(s) = f.options.shifting {
         log::info!("particle shifting: {:?}, ShiftCoef {}, ShiftTFS {}", s.mode, s.coef, s.tfs);
+    }
+    if let Some(m) = f.options.mdbc {
+        let g = ghost_vectors(f, all, r.h, case.dp);
+        let with = g.iter().filter(|n| **n != [0.0; 2]).count();
+        log::info!(
+            "mDBC ({:?}, MdbcThreshold {}): {with} of {} wall particles have a ghost node (the others, further than maxdisth from their boundary or selected by no operation, stay DBC)",
+            m.slip,
+            m.threshold,
+            all.walls.len()
+        );
     }
     for (k, z) in f.damping.zones().iter().enumerate() {
         log::info!(

@@ -256,6 +256,9 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
                     )
                     .map_err(|e| format!("the GPU fluid of the coupled case: {e}"))?;
                     g.set_velocities(&cpu.vel)?;
+                    if cpu.set.mdbc.is_some() {
+                        g.set_normals(cpu.normals())?;
+                    }
                     log::info!("fluid backend: {}", g.describe());
                     Ok(g)
                 })?)),

@@ -701,9 +701,190 @@ impl Periodic {
     }
 }
 
+/// Slip condition of mDBC walls (DualSPHysics `SlipMode`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SlipMode {
+    /// 1, "DBC vel=0": the wall takes the density extrapolated from the
+    /// fluid; its velocity stays the wall's own (0 for a fixed wall), as
+    /// with DBC.
+    Vel0,
+    /// 2, no-slip: besides the density, the wall particle takes the
+    /// velocity 2 v_wall - v_ghost, the fluid's velocity at its ghost node
+    /// mirrored through the wall's velocity, so that the viscous terms see
+    /// the fluid's velocity go to the wall's at the boundary.
+    NoSlip,
+}
+
+/// Modified dynamic boundary conditions (mDBC; English et al. 2022,
+/// DualSPHysics `Boundary 2`). Each wall particle with a normal has a ghost
+/// node, its mirror image across the boundary, x_g = x_b + n_b (n_b: twice
+/// the vector from the particle to the boundary). Before every interaction
+/// the fluid's density at the ghost node and its gradient are found by a
+/// first-order (linearly corrected) interpolation over the fluid particles
+/// within 2h of the node,
+///
+/// ```text
+/// | sum V W      sum dx V W      sum dz V W     |   | rho_g    |   | sum m W    |
+/// | sum V F dx   sum dx V F dx   sum dz V F dx  | . | -drho/dx | = | sum m F dx |
+/// | sum V F dz   sum dx V F dz   sum dz V F dz  |   | -drho/dz |   | sum m F dz |
+/// ```
+///
+/// (d = x_g - x_j, V = m_j / rho_j, F dx the kernel's gradient), and
+/// extrapolated to the wall particle, rho_b = rho_g + grad rho . (x_b - x_g).
+/// Where the matrix's determinant is below 1e-3 (a node with few fluid
+/// neighbours) the Shepard mean sum m W / sum V W is taken instead; a node
+/// without fluid gives rho0. The wall particle's own continuity is not
+/// integrated: its density is this extrapolation at every interaction.
+/// Wall particles without a normal stay DBC particles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mdbc {
+    /// The slip condition.
+    pub slip: SlipMode,
+    /// DualSPHysics `MdbcThreshold`: a wall particle whose ghost node has a
+    /// kernel sum sum V W below it keeps its density and velocity (0, the
+    /// default, corrects every one).
+    pub threshold: f64,
+}
+
+/// Determinant below which the ghost node's interpolation falls back to
+/// the Shepard mean (DualSPHysics' `determlimit`, first order).
+pub const MDBC_DETERM_LIMIT: f64 = 1e-3;
+
+/// The sums of one ghost node over its fluid neighbours (see [`Mdbc`]),
+/// with densities taken relative to rho0 (the same system, solved for
+/// rho_g - rho0: in float32 on the GPU it keeps its digits).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GhostSums {
+    /// The correction matrix, row-major.
+    pub a: [[f64; 3]; 3],
+    /// Right-hand side: sum V (rho_j - rho0) (W, F dx, F dz).
+    pub b: [f64; 3],
+    /// sum V W v_j (no-slip only).
+    pub v: [f64; 2],
+}
+
+impl GhostSums {
+    /// Adds fluid neighbour j: its volume `vol`, density offset
+    /// `drho` = rho_j - rho0 and velocity, with `d` = x_g - x_j, the
+    /// kernel `w` = W(|d|) and `f` = F(|d|).
+    #[inline]
+    pub fn add(&mut self, vol: f64, drho: f64, vel: [f64; 2], d: [f64; 2], w: f64, f: f64) {
+        let vw = vol * w;
+        let (vfx, vfz) = (vol * f * d[0], vol * f * d[1]);
+        let rows = [vw, vfx, vfz];
+        for (k, &r) in rows.iter().enumerate() {
+            self.a[k][0] += r;
+            self.a[k][1] += d[0] * r;
+            self.a[k][2] += d[1] * r;
+            self.b[k] += drho * r;
+        }
+        self.v[0] += vw * vel[0];
+        self.v[1] += vw * vel[1];
+    }
+
+    /// The wall particle's density and velocity from these sums (`normal`:
+    /// x_g - x_b; `wall_vel`: the wall's own velocity), or None where the
+    /// kernel sum is below the threshold (the particle keeps its state).
+    pub fn finish(&self, m: &Mdbc, normal: [f64; 2], rho0: f64, wall_vel: [f64; 2]) -> Option<(f64, [f64; 2])> {
+        let a = &self.a;
+        let a11 = a[0][0];
+        if !(a11 >= m.threshold) {
+            return None;
+        }
+        let det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+        let rho = if det.abs() >= MDBC_DETERM_LIMIT {
+            // Cramer's rule: rho_g - rho0 and minus the gradient.
+            let b = &self.b;
+            let col = |k: usize| -> f64 {
+                let mut m3 = *a;
+                for (r, row) in m3.iter_mut().enumerate() {
+                    row[k] = b[r];
+                }
+                m3[0][0] * (m3[1][1] * m3[2][2] - m3[1][2] * m3[2][1]) - m3[0][1] * (m3[1][0] * m3[2][2] - m3[1][2] * m3[2][0])
+                    + m3[0][2] * (m3[1][0] * m3[2][1] - m3[1][1] * m3[2][0])
+            };
+            let (rg, gx, gz) = (col(0) / det, -col(1) / det, -col(2) / det);
+            // x_b - x_g = -normal.
+            rho0 + rg - gx * normal[0] - gz * normal[1]
+        } else if a11 > 0.0 {
+            rho0 + self.b[0] / a11
+        } else {
+            rho0
+        };
+        let vel = match m.slip {
+            SlipMode::Vel0 => wall_vel,
+            SlipMode::NoSlip if a11 > 0.0 => [2.0 * wall_vel[0] - self.v[0] / a11, 2.0 * wall_vel[1] - self.v[1] / a11],
+            SlipMode::NoSlip => wall_vel,
+        };
+        Some((rho, vel))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// mDBC's first-order interpolation reproduces a linear density field
+    /// exactly: a ghost node under a half-space of fluid (a lattice of
+    /// spacing dp, only the particles above the boundary) extrapolates
+    /// rho0 + a . x to the wall particle below the boundary, to rounding,
+    /// where the Shepard mean (the fallback) is off by a large fraction of
+    /// the gradient; a node without fluid gives rho0; no-slip mirrors the
+    /// fluid's velocity through the wall's.
+    #[test]
+    fn mdbc_ghost_extrapolates_a_linear_density_exactly() {
+        let dp = 0.01;
+        let k = Kernel::new(KernelKind::Wendland, 1.5 * dp, dp);
+        let rho0 = 1000.0;
+        let grad = [3.0, -40.0];
+        let rho_at = |x: [f64; 2]| rho0 + grad[0] * x[0] + grad[1] * x[1];
+        // Wall particle at z = -dp/2 below the boundary z = 0; its ghost
+        // node at z = +dp/2 (normal = x_g - x_b = (0, dp)), on the first
+        // fluid layer.
+        let xb = [0.0031, -0.5 * dp];
+        let normal = [0.0, dp];
+        let g = [xb[0] + normal[0], xb[1] + normal[1]];
+        let mut s = GhostSums::default();
+        let vel = [0.2, -0.1];
+        for ix in -6..=6 {
+            for iz in 0..6 {
+                let x = [f64::from(ix) * dp, (f64::from(iz) + 0.5) * dp];
+                let d = [g[0] - x[0], g[1] - x[1]];
+                let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
+                if r >= k.support() {
+                    continue;
+                }
+                let rj = rho_at(x);
+                s.add(rho0 * dp * dp / rj, rj - rho0, vel, d, k.w(r), k.f(r));
+            }
+        }
+        let m = Mdbc {
+            slip: SlipMode::Vel0,
+            threshold: 0.0,
+        };
+        let (rho, v) = s.finish(&m, normal, rho0, [0.0; 2]).expect("below no threshold");
+        assert!((rho - rho_at(xb)).abs() < 1e-9, "rho_b = {rho}, exact {}", rho_at(xb));
+        assert_eq!(v, [0.0; 2], "vel=0 keeps the wall's velocity");
+        // The Shepard mean alone misses the gradient across the boundary.
+        let shepard = rho0 + s.b[0] / s.a[0][0];
+        assert!((shepard - rho_at(xb)).abs() > 0.5 * dp * grad[1].abs(), "Shepard {shepard}");
+        // No-slip: 2 v_wall - v_g with a uniform fluid velocity.
+        let ns = Mdbc {
+            slip: SlipMode::NoSlip,
+            threshold: 0.0,
+        };
+        let (_, v) = s.finish(&ns, normal, rho0, [0.0; 2]).expect("corrected");
+        assert!((v[0] + vel[0]).abs() < 1e-12 && (v[1] + vel[1]).abs() < 1e-12, "{v:?}");
+        // A threshold above the kernel sum leaves the particle alone.
+        let high = Mdbc {
+            slip: SlipMode::Vel0,
+            threshold: 2.0,
+        };
+        assert_eq!(s.finish(&high, normal, rho0, [0.0; 2]), None);
+        // A ghost node without fluid: rho0.
+        assert_eq!(GhostSums::default().finish(&m, normal, rho0, [0.0; 2]), Some((rho0, [0.0; 2])));
+    }
 
     #[test]
     fn periodic_images_and_wrapping() {

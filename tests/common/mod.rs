@@ -288,6 +288,7 @@ pub fn taylor_green(
             origin: [0.0, 0.0],
             length: [l, l],
         },
+        mdbc: None,
     };
     let k = 2.0 * std::f64::consts::PI / l;
     let density = |p: f64| 1000.0 * (1.0 + p / eos.b).powf(1.0 / 7.0);

@@ -33,7 +33,7 @@ use super::pipeline::Pipe;
 use super::GpuContext;
 use crate::backend::cpu_fluid::{Exclusion, FluidKind, FluidSettings, Integrator, VerletPrevious};
 use crate::backend::fluid::FluidState;
-use crate::stages::sph::{DampingZones, DensityDiffusion, KernelKind, ShiftMode, ShiftSums, Viscosity, MAX_DAMPING_ZONES};
+use crate::stages::sph::{DampingZones, DensityDiffusion, KernelKind, ShiftMode, ShiftSums, SlipMode, Viscosity, MAX_DAMPING_ZONES};
 use std::sync::Arc;
 
 /// Smagorinsky constant and Blin's CI of the SPS model (the values of
@@ -48,6 +48,8 @@ enum Stage {
     Scan,
     Scatter,
     CellSort,
+    /// mDBC walls (a case with `FluidSettings::mdbc` only).
+    Mdbc,
     Sps,
     Interaction,
     /// The symplectic corrector's interaction with the shifting sums (a
@@ -106,6 +108,8 @@ pub struct GpuFluid {
     /// step before (false at the start, after a restore without them, or
     /// after new velocities: the next step first copies the current state).
     primed: bool,
+    /// mDBC: [`GpuFluid::set_normals`] gave some wall a ghost node.
+    normals: bool,
 }
 
 /// Word of the device's fluid state that counts the steps (FS_STEPS of sph_common.wgsl).
@@ -252,6 +256,7 @@ impl GpuFluid {
             ("fstate", 4 * (FS_LOG + LOG_CAP) as u64),
             ("impulse", 8 * (solid_range.1 - solid_range.0) as u64),
             ("shift", if set.shifting.is_some() { 16 * n64 } else { 16 }),
+            ("normal", if set.mdbc.is_some() { 8 * n64 } else { 16 }),
         ];
         let buffers: Vec<wgpu::Buffer> = sizes
             .iter()
@@ -365,6 +370,13 @@ impl GpuFluid {
         if sps {
             wanted.insert(4, (Stage::Sps, fk::SPH_SPS, with(&[])));
         }
+        if let Some(m) = set.mdbc {
+            let mut c: Constants = vec![("MDBC_THRESHOLD", m.threshold)];
+            if m.slip == SlipMode::NoSlip {
+                c.push(("NOSLIP", 1.0));
+            }
+            wanted.push((Stage::Mdbc, fk::SPH_MDBC, c));
+        }
         let scope = dev.push_error_scope(wgpu::ErrorFilter::Validation);
         let pipes = wanted
             .into_iter()
@@ -398,6 +410,7 @@ impl GpuFluid {
             solid_range,
             prior_exclusions: Vec::new(),
             primed: false,
+            normals: false,
         };
         f.arm(f32::INFINITY);
         Ok(f)
@@ -514,10 +527,15 @@ impl GpuFluid {
 
     /// Cell list and interaction at the current state; `for_shift`: the
     /// interaction whose shifting sums move the particles (the symplectic
-    /// corrector's; Verlet's one interaction sums them in any case).
-    fn record_interaction(&self, pass: &mut wgpu::ComputePass<'_>, for_shift: bool) {
+    /// corrector's; Verlet's one interaction sums them in any case);
+    /// `mdbc`: the mDBC walls' correction first (the interaction at the
+    /// start of a step, as `CpuFluid::interact`).
+    fn record_interaction(&self, pass: &mut wgpu::ComputePass<'_>, for_shift: bool, mdbc: bool) {
         for s in [Stage::Cells, Stage::Scan, Stage::Scatter, Stage::CellSort] {
             self.dispatch(pass, s);
+        }
+        if mdbc && self.normals {
+            self.dispatch(pass, Stage::Mdbc);
         }
         if self.sps {
             self.dispatch(pass, Stage::Sps);
@@ -576,7 +594,7 @@ impl GpuFluid {
             self.dispatch(pass, Stage::Verlet);
         } else {
             self.dispatch(pass, Stage::Predictor);
-            self.record_interaction(pass, true);
+            self.record_interaction(pass, true, false);
             self.dispatch(pass, Stage::Corrector);
         }
     }
@@ -586,7 +604,7 @@ impl GpuFluid {
         self.prime();
         self.submit_pass("sph steps", |pass| {
             for _ in 0..k {
-                self.record_interaction(pass, false);
+                self.record_interaction(pass, false, true);
                 self.dispatch(pass, Stage::Dt);
                 self.record_update(pass);
             }
@@ -714,6 +732,32 @@ impl GpuFluid {
             taken += done;
         }
         Ok(taken)
+    }
+
+    /// mDBC: the vector from each particle to its ghost node (the input of
+    /// `CpuFluid::set_normals`: zero but for fixed walls); `Err` when the
+    /// case has no mDBC, the count differs or a particle other than a fixed
+    /// wall has one.
+    pub fn set_normals(&mut self, normals: &[[f64; 2]]) -> Result<(), String> {
+        if self.set.mdbc.is_none() {
+            return Err("GpuFluid: mDBC normals for a case without mDBC (FluidSettings::mdbc)".into());
+        }
+        if normals.len() != self.n {
+            return Err(format!("GpuFluid: {} normals for {} particles", normals.len(), self.n));
+        }
+        if normals
+            .iter()
+            .zip(&self.kind)
+            .any(|(n, k)| *n != [0.0; 2] && *k != FluidKind::Bound)
+        {
+            return Err("GpuFluid: only fixed walls take mDBC normals".into());
+        }
+        let n32: Vec<[f32; 2]> = normals.iter().map(|n| [n[0] as f32, n[1] as f32]).collect();
+        self.ctx
+            .queue
+            .write_buffer(self.buf(binding::NORMAL), 0, bytemuck::cast_slice(&n32));
+        self.normals = normals.iter().any(|n| *n != [0.0; 2]);
+        Ok(())
     }
 
     /// Sets every particle's velocity (the constructor starts at rest, as
@@ -872,7 +916,7 @@ impl GpuFluid {
         self.arm(f32::INFINITY);
         self.prime();
         self.submit_pass("sph dt", |pass| {
-            self.record_interaction(pass, false);
+            self.record_interaction(pass, false, true);
             self.dispatch(pass, Stage::Dt);
         });
         let fs = self.buf(binding::FSTATE).clone();
@@ -1015,7 +1059,7 @@ impl GpuFluid {
             return Err(e.clone());
         }
         self.arm(f32::INFINITY);
-        self.submit_pass("sph interaction", |pass| self.record_interaction(pass, true));
+        self.submit_pass("sph interaction", |pass| self.record_interaction(pass, true, true));
         let ace = self.buf(binding::ACE).clone();
         let b = self.read(&[(&ace, 0, 16 * self.n as u64)]);
         if let Some(e) = self.ctx.take_error() {
@@ -1098,6 +1142,7 @@ fn stage_kernel(s: Stage) -> SphKernel {
         Stage::Scatter => fk::SPH_SCATTER,
         Stage::CellSort => fk::SPH_CELL_SORT,
         Stage::Sps => fk::SPH_SPS,
+        Stage::Mdbc => fk::SPH_MDBC,
         Stage::Interaction | Stage::InteractionShift => fk::SPH_INTERACTION,
         Stage::Dt => fk::SPH_DT,
         Stage::Predictor | Stage::Corrector => fk::SPH_INTEGRATE,

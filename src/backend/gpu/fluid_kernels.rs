@@ -51,8 +51,11 @@ pub mod binding {
     /// (x, z), div r, 1 where a wall neighbour switched the shift off (vec4;
     /// 16 bytes in a case without shifting).
     pub const SHIFT: u32 = 18;
+    /// mDBC: x_g - x_b of each particle, zero for a DBC particle (vec2; 16
+    /// bytes in a case without mDBC).
+    pub const NORMAL: u32 = 19;
     /// Number of storage bindings.
-    pub const COUNT_ALL: usize = 19;
+    pub const COUNT_ALL: usize = 20;
 }
 
 use binding::*;
@@ -155,6 +158,24 @@ pub const SPH_INTERACTION: SphKernel = SphKernel {
     ],
 };
 
+/// mDBC: the walls' density (and, no-slip, velocity) from their ghost nodes.
+pub const SPH_MDBC: SphKernel = SphKernel {
+    name: "sph_mdbc",
+    body: include_str!("../../../kernels/sph_mdbc.wgsl"),
+    bindings: &[
+        (POS, R),
+        (VEL, W),
+        (RHO, W),
+        (MASS, R),
+        (INFO, R),
+        (PRESS, W),
+        (START, R),
+        (ORDER, R),
+        (FSTATE, W),
+        (NORMAL, R),
+    ],
+};
+
 /// The variable time step (one workgroup), DtMin check, stop time, dt log.
 pub const SPH_DT: SphKernel = SphKernel {
     name: "sph_dt",
@@ -206,6 +227,7 @@ pub const ALL: &[SphKernel] = &[
     SPH_SCATTER,
     SPH_CELL_SORT,
     SPH_SPS,
+    SPH_MDBC,
     SPH_INTERACTION,
     SPH_DT,
     SPH_INTEGRATE,
