@@ -11,7 +11,13 @@ use common::*;
 /// dp/2 of the water's depth, its drift below 1 dp over 1 s, no particle
 /// excluded. Returns the run directory.
 fn tank_settles(label: &str, vars: &[(&str, &str)]) -> std::path::PathBuf {
-    let d = pipeline("xml_cases/hydrostatic_tank/Tank_Def.xml", label, vars, &["--threads", "2"]);
+    tank_case_settles("xml_cases/hydrostatic_tank/Tank_Def.xml", label, vars)
+}
+
+/// [`tank_settles`] for a tank case whose first gauges are the bottom
+/// pressure and the free surface (Tank_Def.xml, TankMdbc_Def.xml).
+fn tank_case_settles(case: &str, label: &str, vars: &[(&str, &str)]) -> std::path::PathBuf {
+    let d = pipeline(case, label, vars, &["--threads", "2"]);
     let summary = std::fs::read_to_string(d.join("Run.summary")).unwrap();
     assert!(summary.contains("excluded 0 "), "{label}: no particle leaves the tank: {summary}");
     let g = csv(&d.join("Gauges.csv"));
@@ -41,6 +47,21 @@ fn hydrostatic_tank_settles_to_rho_g_h() {
     assert!(
         d.join("PartFluid.pvd").exists() && d.join("vtk/PartFluid_0010.vtu").exists(),
         "11 VTK outputs"
+    );
+}
+
+/// The tank with mDBC walls (`TankMdbc_Def.xml`: Boundary 2, vel=0, the
+/// normals of the one wall group from three `<boundnormal_plane>` with
+/// `<onlypos>`): the bottom pressure within 1 % once settled (measured
+/// +0.76 %, DBC +0.72 %), the free surface within 1 dp, and every wall
+/// particle given a ghost node (Run.log).
+#[test]
+fn hydrostatic_tank_with_mdbc_walls_settles_to_rho_g_h() {
+    let d = tank_case_settles("xml_cases/hydrostatic_tank/TankMdbc_Def.xml", "tank_mdbc", &[]);
+    let log = std::fs::read_to_string(d.join("Run.log")).unwrap();
+    assert!(
+        log.contains("mDBC (Vel0, MdbcThreshold 0): 426 of 426 wall particles have a ghost node"),
+        "{log}"
     );
 }
 

@@ -115,7 +115,8 @@ fn case_d_fracture_matches_the_cpu() {
 
 /// Periodic cases through the whole pipeline on the GPU (f32) against
 /// the CPU (f64), at dp = L/20: the Poiseuille channel of
-/// `xml_cases/poiseuille` (periodic along x) for 0.2 s, and its Couette
+/// `xml_cases/poiseuille` (periodic along x) for 0.2 s, the same between
+/// mDBC no-slip plates (`PoiseuilleMdbc_Def.xml`), and its Couette
 /// flow (the upper plate sliding across the period's end, a moving wall
 /// set by the host every step) for 0.1 s. The same steps; the velocity
 /// gauges across the channel, and the one on the period's end, agree
@@ -129,7 +130,11 @@ fn periodic_channels_on_the_gpu_match_the_cpu() {
         return;
     }
     // (case, time, velocity scale of the comparison: the centre's or U, tolerance)
-    for (name, tmax, by_plate, tol) in [("Poiseuille", "0.2", false, 1e-5), ("Couette", "0.1", true, 1e-4)] {
+    for (name, tmax, by_plate, tol) in [
+        ("Poiseuille", "0.2", false, 1e-5),
+        ("PoiseuilleMdbc", "0.2", false, 1e-5),
+        ("Couette", "0.1", true, 1e-4),
+    ] {
         let vars = [("dp0", "5e-5"), ("tmax", tmax), ("tout", "0.05")];
         let case = format!("xml_cases/poiseuille/{name}_Def.xml");
         let cpu = pipeline(&case, &format!("{name}_gpu_case_cpu"), &vars, &["--backend", "cpu"]);

@@ -364,3 +364,27 @@ fn restart_continues_a_periodic_run_bit_for_bit() {
         );
     }
 }
+
+/// mDBC runs continue bit for bit: the walls' normals come from the case,
+/// their densities from the checkpoint, and each step's correction from
+/// the fluid (the dam break with no-slip walls, both integrators, and the
+/// Poiseuille channel between mDBC plates, periodic along x).
+#[test]
+fn restart_continues_an_mdbc_run_bit_for_bit() {
+    for step in ["symplectic", "verlet"] {
+        cpu_continues_bit_for_bit(
+            "xml_cases/dam_break/DamBreakMdbc_Def.xml",
+            &format!("restart_mdbc_{step}"),
+            &[("dp", "0.005"), ("slip", "2"), ("step", step)],
+            "0.04",
+            "0.08",
+        );
+    }
+    cpu_continues_bit_for_bit(
+        "xml_cases/poiseuille/PoiseuilleMdbc_Def.xml",
+        "restart_mdbc_poiseuille",
+        &[("dp0", "5e-5")],
+        "0.05",
+        "0.1",
+    );
+}
