@@ -1,19 +1,16 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- Body-force-driven flow between two plates (Poiseuille flow), the laminar
-     viscosity's analytic check (Morris, Fox and Zhu 1997, J. Comput. Phys.
-     136, 214-226, their Poiseuille test): plates L = 1 mm apart (the surfaces of the
-     wall particles at z = 0 and z = L), nu = 1e-6 m^2/s, rho0 = 1000 kg/m^3,
-     a body force F = 1e-4 m/s^2 along x (gravity x), the fluid at rest at
-     t = 0; periodic along x (XPeriodicIncZ = 0, DualSPHysics' key), the
-     period 0.5 mm (the particles' extent plus dp). Steady profile
-     v(z) = F z (L - z) / (2 nu), v_max = F L^2 / (8 nu) = 1.25e-5 m/s,
-     reached as their series solution says (reference.csv; the
-     slowest mode decays as exp(-pi^2 nu t / L^2), e-folding time 0.101 s).
-     dp = L/40 (the test's); c0 = 0.1 m/s (Mach 1.25e-4) keeps the
-     acoustic step 0.2 h / c0 = 7.5e-5 s within the viscous limit
-     0.125 h^2 / nu = 1.8e-4 s. Velocity gauges across the channel at
-     mid-period. Test poiseuille_flow_between_periodic_plates_follows_morris
-     in tests/fluid.rs; table in docs/VALIDATION.md. -->
+<!-- The Poiseuille channel of Poiseuille_Def.xml between mDBC no-slip
+     plates (DualSPHysics Boundary 2, SlipMode 2): the plates are two wall
+     groups (mk 0 below, mk 1 above), each given its boundary by a
+     <boundnormal_plane> of <special><initialize>: the lower one half a dp
+     above its top layer (<point auto="true">, z = 0), the upper one at
+     z = L. The wall particles take the density of the fluid extrapolated
+     to them from their ghost nodes and the fluid's velocity there mirrored
+     through the wall's (zero), so that the viscous terms see no slip: the
+     flow meets Morris' solution (reference.csv) where the DBC plates of
+     Poiseuille_Def.xml let it run 13 % (L/20) and 7.3 % (L/40) ahead.
+     Test poiseuille_flow_between_mdbc_no_slip_plates_meets_morris in
+     tests/fluid.rs; table in docs/VALIDATION.md. -->
 <case name="PoiseuilleMdbc">
     <casedef>
         <vars>
@@ -105,7 +102,7 @@
         </parameters>
     </execution>
     <validation>
-        <reference name="steady centre velocity" quantity="output" output="Gauges.csv" column="v_0500 vx [m/s]" statistic="mean" over_from="0.75" over_to="0.8" value="1.25e-5" tolerance="0.085" source="F L^2 / (8 nu) (reference.csv, t = inf); the test's band at dp = L/40 (DBC walls slip: the flow runs ahead)" />
-        <reference name="velocity at z = L/4" quantity="output" output="Gauges.csv" column="v_0250 vx [m/s]" statistic="mean" over_from="0.75" over_to="0.8" value="9.375e-6" tolerance="0.12" source="F z (L - z) / (2 nu) at z = L/4 (reference.csv, t = inf)" />
+        <reference name="steady centre velocity" quantity="output" output="Gauges.csv" column="v_0500 vx [m/s]" statistic="mean" over_from="0.75" over_to="0.8" value="1.25e-5" tolerance="0.01" source="F L^2 / (8 nu) (reference.csv, t = inf); mDBC no-slip walls: -1.75 % at L/20, -0.18 % at L/40" />
+        <reference name="velocity at z = L/4" quantity="output" output="Gauges.csv" column="v_0250 vx [m/s]" statistic="mean" over_from="0.75" over_to="0.8" value="9.375e-6" tolerance="0.02" source="F z (L - z) / (2 nu) at z = L/4 (reference.csv, t = inf)" />
     </validation>
 </case>
