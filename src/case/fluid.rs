@@ -1285,3 +1285,78 @@ pub(super) fn parse_gauges(cx: &Ctx, g: &Element, dp: f64, h: f64, bound_mks: &[
         warnings,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn op(mk: u32, onlypos: Option<([f64; 2], [f64; 2])>, shape: NormalShape) -> NormalOp {
+        NormalOp {
+            line: 1,
+            mk: vec![mk],
+            onlypos,
+            shape,
+        }
+    }
+
+    /// The mDBC normal operations: a plane with an automatic point lies
+    /// limitdist dp past the group's outermost particle (per group, within
+    /// onlypos), particles beyond maxdisth h get none; a circle's normals
+    /// point to it from inside (a body) or outside (a round tank); a set
+    /// gives its vector; later operations overwrite earlier ones only on
+    /// the particles they select.
+    #[test]
+    fn normal_operations_give_the_vector_to_the_boundary() {
+        let (h, dp) = (0.015, 0.01);
+        // A floor of three layers (z = -0.005, -0.015, -0.025) of group 0
+        // and a particle of group 1.
+        let mut pos = Vec::new();
+        let mut mk = Vec::new();
+        for l in 0..3 {
+            for i in 0..4 {
+                pos.push([0.01 * f64::from(i), -0.005 - 0.01 * f64::from(l)]);
+                mk.push(0);
+            }
+        }
+        pos.push([0.5, 0.5]);
+        mk.push(1);
+        let mut n = vec![[0.0; 2]; pos.len()];
+        let up = NormalShape::Plane {
+            point: None,
+            limitdist: 0.5,
+            normal: [0.0, 1.0],
+            maxdisth: 2.0,
+        };
+        op(0, None, up).apply(&pos, &mk, h, dp, &mut n);
+        for (i, p) in pos.iter().enumerate().take(12) {
+            let want = -p[1];
+            assert!((n[i][1] - want).abs() < 1e-15 && n[i][0] == 0.0, "particle {i}: {:?}", n[i]);
+        }
+        assert_eq!(n[12], [0.0; 2], "another group is left alone");
+        // maxdisth 1.2 (0.018 m): the third layer (0.025 from z = 0) gets none.
+        let near = NormalShape::Plane {
+            point: Some([0.0, 0.0]),
+            limitdist: 0.5,
+            normal: [0.0, 1.0],
+            maxdisth: 1.2,
+        };
+        op(0, None, near).apply(&pos, &mk, h, dp, &mut n);
+        assert!(n[4][1] > 0.0 && n[8] == [0.0; 2], "{:?} {:?}", n[4], n[8]);
+        // onlypos: a set on the first column only.
+        op(0, Some(([-1.0, -1.0], [0.001, 1.0])), NormalShape::Set { normal: [0.3, 0.0] }).apply(&pos, &mk, h, dp, &mut n);
+        assert_eq!((n[0], n[4]), ([0.3, 0.0], [0.3, 0.0]));
+        assert!(n[1][1] > 0.0, "outside onlypos untouched: {:?}", n[1]);
+        // A circle of radius 0.1 about (0.5, 0.4): group 1's particle sits
+        // outside it, 0.0 above; inside = false reaches it, inside = true not.
+        let circle = |inside| NormalShape::Sphere {
+            center: [0.5, 0.4],
+            radius: 0.09,
+            inside,
+            maxdisth: 2.0,
+        };
+        op(1, None, circle(true)).apply(&pos, &mk, h, dp, &mut n);
+        assert_eq!(n[12], [0.0; 2]);
+        op(1, None, circle(false)).apply(&pos, &mk, h, dp, &mut n);
+        assert!(n[12][0].abs() < 1e-15 && (n[12][1] + 0.01).abs() < 1e-12, "{:?}", n[12]);
+    }
+}
