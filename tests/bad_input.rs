@@ -582,13 +582,21 @@ fn bad_validation_references() {
         &[],
     );
     assert_says(&line, &[&at(&input, line_of(&bad, "<reference")), "cannot read reference curve"]);
-    let (_, _, line) = gencase_fails(
+    let (input, _, line) = gencase_fails(
         "bad_validation/column2",
         "bad.xml",
         &bad.replace("freund_curve.csv", &d.join("curve.csv").display().to_string()),
         &[],
     );
-    assert_says(&line, &["curve.csv:2: ", "no column 't_over_tc'", "the header has: t, k"]);
+    // The element that names the column, and the curve's header line.
+    assert_says(
+        &line,
+        &[
+            &at(&input, line_of(&bad, r#"y_column="stepp""#)),
+            "column 't_over_tc'",
+            "curve.csv' has no such column (its header, line 2, has: t, k)",
+        ],
+    );
 }
 
 #[test]

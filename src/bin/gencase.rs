@@ -104,9 +104,22 @@ fn run(args: &Args) -> Result<(), String> {
             &removed,
         ))?;
     }
+    // mDBC: the walls' normals, for a look in ParaView (Glyph) before the
+    // run, as DualSPHysics' CfgInit_Normals.vtk.
+    let mdbc_normals = match (&case.fluid, &fluid) {
+        (Some(f), Some(r)) if f.options.mdbc.is_some() => {
+            let g = lpmsph::solver::fluid_run::ghost_vectors(f, &all, r.h, case.dp);
+            Some(g[all.fluid.len()..all.fluid.len() + all.walls.len()].to_vec())
+        }
+        _ => None,
+    };
     for (sites, file) in [(&all.walls, "Walls.vtu"), (&all.fluid, "Fluid.vtu")] {
-        if !sites.is_empty() {
-            w(summary::write_sites_vtu(&args.outdir.join(file), sites))?;
+        if sites.is_empty() {
+            continue;
+        }
+        match (&mdbc_normals, file) {
+            (Some(g), "Walls.vtu") => w(summary::write_walls_with_normals_vtu(&args.outdir.join(file), sites, g))?,
+            _ => w(summary::write_sites_vtu(&args.outdir.join(file), sites))?,
         }
     }
     let xml = summary::resolved_case_xml(&tree, &case.name, &dir, particles.len(), particles.intact_bond_count(), dt_crit);
@@ -166,6 +179,13 @@ fn run(args: &Args) -> Result<(), String> {
                 o.mk,
                 o.moves.len(),
                 o.start
+            );
+        }
+        if let Some(g) = &mdbc_normals {
+            let with = g.iter().filter(|n| **n != [0.0; 2]).count();
+            lpmsph::say!(
+                "  mDBC: {with} of {} wall particles have a ghost node (Walls.vtu: Normal, to the boundary, and Ghost, to the ghost node); the others stay DBC",
+                all.walls.len()
             );
         }
         if !all.walls.is_empty() {

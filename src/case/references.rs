@@ -187,9 +187,16 @@ fn read_curve(cx: &Ctx, el: &Element, file: &str, xc: &str, yc: &str) -> R<Vec<(
         if head.is_none() {
             let h: Vec<String> = cells.iter().map(|c| c.to_string()).collect();
             let find = |c: &str| {
-                h.iter()
-                    .position(|x| x == c)
-                    .ok_or_else(|| CaseError::at(&shown, i + 1, "", format!("no column '{c}' (the header has: {})", h.join(", "))))
+                h.iter().position(|x| x == c).ok_or_else(|| {
+                    cx.err(
+                        el,
+                        format!(
+                            "column '{c}': the reference curve '{shown}' has no such column (its header, line {}, has: {})",
+                            i + 1,
+                            h.join(", ")
+                        ),
+                    )
+                })
             };
             idx = (find(xc)?, find(yc)?);
             head = Some(h);

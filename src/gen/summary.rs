@@ -79,6 +79,24 @@ pub fn write_sites_vtu(path: &Path, w: &SiteParticles) -> Result<(), String> {
     write_vtu(path, &pts, vec![Field::Int("Mk".into(), w.mk.iter().map(|&m| m as i32).collect())])
 }
 
+/// [`write_sites_vtu`] for mDBC walls, with each particle's vector to its
+/// boundary (`Normal`, half of `ghost`) and to its ghost node (`Ghost`),
+/// zero for a particle that stays DBC (as DualSPHysics'
+/// CfgInit_Normals.vtk and CfgInit_NormalsGhost.vtk).
+pub fn write_walls_with_normals_vtu(path: &Path, w: &SiteParticles, ghost: &[[f64; 2]]) -> Result<(), String> {
+    let pts: Vec<[f64; 3]> = w.pos.iter().map(|q| [q[0], 0.0, q[1]]).collect();
+    let v = |s: f64| ghost.iter().map(|g| [s * g[0], 0.0, s * g[1]]).collect();
+    write_vtu(
+        path,
+        &pts,
+        vec![
+            Field::Int("Mk".into(), w.mk.iter().map(|&m| m as i32).collect()),
+            Field::Vector("Normal".into(), v(0.5)),
+            Field::Vector("Ghost".into(), v(1.0)),
+        ],
+    )
+}
+
 /// Lattice bonds that the initial cracks removed, as (i, j) pairs.
 pub fn removed_bonds(p: &SolidParticles) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
