@@ -27,12 +27,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var c = NONE;
     let p = pos[i];
     if (is_active(info[i]) && !non_finite(p.x) && !non_finite(p.y)) {
-        let size = vec2<f32>(select(fp.cell, fp.peri.x / f32(fp.nx), fp.peri.x > 0.0), select(fp.cell, fp.peri.y / f32(fp.nz), fp.peri.y > 0.0));
-        let x = cell_index(p.x / size.x, fp.nx, fp.peri.x > 0.0);
-        let z = cell_index(p.y / size.y, fp.nz, fp.peri.y > 0.0);
-        if (x != NONE && z != NONE) {
-            c = x + z * fp.nx;
-        }
+        c = cell_of(p);
     }
     cell[i] = c;
     if (c != NONE) {

@@ -273,6 +273,20 @@ fn cell_index(x: f32, n: u32, periodic: bool) -> u32 {
     return NONE;
 }
 
+// Cell of position p (relative to the domain origin) in the grid of the
+// cell list: cells of 2h, or along a periodic axis the period in whole
+// cells, the index wrapped; NONE outside the grid.
+// CPU twin: Cells::cell_xy.
+fn cell_of(p: vec2<f32>) -> u32 {
+    let size = vec2<f32>(select(fp.cell, fp.peri.x / f32(fp.nx), fp.peri.x > 0.0), select(fp.cell, fp.peri.y / f32(fp.nz), fp.peri.y > 0.0));
+    let x = cell_index(p.x / size.x, fp.nx, fp.peri.x > 0.0);
+    let z = cell_index(p.y / size.y, fp.nz, fp.peri.y > 0.0);
+    if (x == NONE || z == NONE) {
+        return NONE;
+    }
+    return x + z * fp.nx;
+}
+
 // Why a fluid particle at position p with velocity v and density offset r
 // leaves the run: 0 it stays, 1 outside the domain, 2 outside the density
 // limits, 3 a non-finite value (CPU twin: CpuFluid::exclude).

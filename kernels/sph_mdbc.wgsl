@@ -28,10 +28,6 @@ override MDBC_THRESHOLD: f32 = 0.0;
 @group(0) @binding(16) var<storage, read_write> fs: array<atomic<u32>>;
 @group(0) @binding(19) var<storage, read> normal: array<vec2<f32>>;
 
-fn det3(a: mat3x3<f32>) -> f32 {
-    return determinant(a);
-}
-
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let i = linear_index(gid, nwg);
@@ -44,9 +40,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         return;
     }
     let g = wrapped(pos[i] + nb);
-    let size = vec2<f32>(select(fp.cell, fp.peri.x / f32(fp.nx), fp.peri.x > 0.0), select(fp.cell, fp.peri.y / f32(fp.nz), fp.peri.y > 0.0));
-    let cx = cell_index(g.x / size.x, fp.nx, fp.peri.x > 0.0);
-    let cz = cell_index(g.y / size.y, fp.nz, fp.peri.y > 0.0);
+    let cg = cell_of(g);
     let h = fp.h;
     let sup2 = 4.0 * h * h;
     // Columns of A (WGSL matrices are column-major): col k holds row entries
@@ -56,8 +50,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     var c2 = vec3<f32>(0.0);
     var b = vec3<f32>(0.0);
     var vs = vec2<f32>(0.0);
-    if (cx != NONE && cz != NONE) {
-        let st = stencil(cx + cz * fp.nx);
+    if (cg != NONE) {
+        let st = stencil(cg);
         for (var q = 0u; q < 2u * st.nrows; q++) {
             let c = stencil_cells(st, q);
             let kb = start[c.y];
@@ -91,12 +85,12 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
         return;
     }
     let a = mat3x3<f32>(c0, c1, c2);
-    let det = det3(a);
+    let det = determinant(a);
     var r = 0.0;
     if (abs(det) >= 1e-3) {
-        let rg = det3(mat3x3<f32>(b, c1, c2)) / det;
-        let gx = -det3(mat3x3<f32>(c0, b, c2)) / det;
-        let gz = -det3(mat3x3<f32>(c0, c1, b)) / det;
+        let rg = determinant(mat3x3<f32>(b, c1, c2)) / det;
+        let gx = -determinant(mat3x3<f32>(c0, b, c2)) / det;
+        let gz = -determinant(mat3x3<f32>(c0, c1, b)) / det;
         r = rg - gx * nb.x - gz * nb.y;
     } else if (a11 > 0.0) {
         r = b.x / a11;

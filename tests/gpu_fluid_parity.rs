@@ -1031,15 +1031,20 @@ fn mdbc_walls_match_on_both_backends() {
     let (s0, vel) = shaken_dam_break(21);
     let normals = dam_break_normals(&s0);
     let walls: Vec<usize> = (0..s0.pos.len()).filter(|&i| normals[i] != [0.0; 2]).collect();
+    // Both backends at the scene's state with its velocities and normals.
+    let both = |s: &Scene| {
+        let mut c = cpu_fluid(s);
+        c.vel = vel.clone();
+        c.set_normals(normals.clone());
+        let mut g = gpu_fluid(ctx.clone(), s);
+        g.set_velocities(&vel).unwrap();
+        g.set_normals(&normals).unwrap();
+        (c, g)
+    };
     for slip in [SlipMode::Vel0, SlipMode::NoSlip] {
         let mut s = s0.clone();
         s.set.mdbc = Some(Mdbc { slip, threshold: 0.0 });
-        let mut c = cpu_fluid(&s);
-        c.vel = vel.clone();
-        c.set_normals(normals.clone());
-        let mut g = gpu_fluid(ctx.clone(), &s);
-        g.set_velocities(&vel).unwrap();
-        g.set_normals(&normals).unwrap();
+        let (mut c, mut g) = both(&s);
         let (tc, tg) = (c.interaction_terms(), g.interaction_terms().unwrap());
         let (cs, gs) = (FluidState::of_cpu(&c), g.read_state());
         // The walls' densities against DBC's (the scene's own).
@@ -1069,12 +1074,7 @@ fn mdbc_walls_match_on_both_backends() {
         for integrator in [Integrator::Symplectic, Integrator::Verlet { steps: 40 }] {
             let mut s = s.clone();
             s.set.integrator = integrator;
-            let mut c = cpu_fluid(&s);
-            c.vel = vel.clone();
-            c.set_normals(normals.clone());
-            let mut g = gpu_fluid(ctx.clone(), &s);
-            g.set_velocities(&vel).unwrap();
-            g.set_normals(&normals).unwrap();
+            let (mut c, mut g) = both(&s);
             let steps = 60;
             for k in 0..steps {
                 let (dc, dg) = (c.step().unwrap(), g.step().unwrap());
