@@ -1650,7 +1650,8 @@ fn bad_mdbc() {
     }
     // Boundary 2 without normals; normals on a moving wall.
     let bare = {
-        let a = P.find("<initialize>").unwrap();
+        // (The case's comment names <special><initialize> too.)
+        let a = P.find("            <initialize>").unwrap();
         let b = P.find("</initialize>").unwrap() + "</initialize>".len();
         format!("{}{}", &P[..a], &P[b..])
     };
