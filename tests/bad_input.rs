@@ -1158,10 +1158,10 @@ fn bad_dualsphysics_gauges_and_options() {
     // DualSPHysics features this version does not offer say what they are.
     for (test, from, to, says) in [
         (
-            "ds/floatings",
+            "ds/normals",
             "<geometry>",
-            "<floatings><floating mkbound=\"1\" /></floatings>\n        <geometry>",
-            "floating bodies are not offered",
+            "<normals active=\"true\" />\n        <geometry>",
+            "normals from geometry files (<normals><norgeometry>) are not offered here",
         ),
         (
             "ds/motion_file",
@@ -1670,5 +1670,85 @@ fn bad_mdbc() {
         1,
     );
     let (_, _, line) = gencase_fails("mdbc/moving", "bad.xml", &moving, &[]);
-    assert_says(&line, &["mkbound 1 moves (<motion>)", "fixed walls only"]);
+    assert_says(&line, &["mkbound 1 moves (<motion> or <floatings>)", "fixed walls only"]);
+}
+
+/// Floating-body input (`xml_cases/floating/FloatingBox_Def.xml` edited):
+/// each refusal one line naming the file, the line and what was expected.
+#[test]
+fn bad_floatings() {
+    const F: &str = include_str!("../xml_cases/floating/FloatingBox_Def.xml");
+    let head = r#"<floating mkbound="1" rhopbody="${rhob}">"#;
+    let omega = r#"<omegaini x="0" y="${wy}" z="0" units_comment="rad/s" />"#;
+    let ra = r#"<parameter key="RigidAlgorithm" value="1" comment="SPH forces" />"#;
+    let pause = r#"<parameter key="FtPause" value="0" units_comment="s" />"#;
+    for (test, from, to, says) in [
+        (
+            "floating/no_mass",
+            head,
+            r#"<floating mkbound="1">"#,
+            "the body needs its mass: give <massbody value> or rhopbody",
+        ),
+        (
+            "floating/two_masses",
+            head,
+            r#"<floating mkbound="1" rhopbody="500"><massbody value="3" />"#,
+            "give the mass once",
+        ),
+        (
+            "floating/mk",
+            head,
+            r#"<floating mkbound="5" rhopbody="500">"#,
+            "mkbound = 5: no <setmkbound mk=\"5\">",
+        ),
+        ("floating/density", head, r#"<floating mkbound="1" rhopbody="-500">"#, "rhopbody"),
+        (
+            "floating/omega_x",
+            omega,
+            r#"<omegaini x="1" y="0" z="0" />"#,
+            "x must be 0: in 2D (x-z) a body turns about y only",
+        ),
+        (
+            "floating/dof",
+            omega,
+            r#"<translationDOF x="1" y="0" z="1" />"#,
+            "unknown element inside <floating>",
+        ),
+        (
+            "floating/dem",
+            ra,
+            r#"<parameter key="RigidAlgorithm" value="2" />"#,
+            "RigidAlgorithm = 2: the floating bodies move by the SPH forces (1)",
+        ),
+        (
+            "floating/pause",
+            pause,
+            r#"<parameter key="FtPause" value="-1" />"#,
+            "FtPause = -1: expected a time of at least 0 s",
+        ),
+    ] {
+        assert!(F.contains(from), "{test}: {from}");
+        let text = F.replacen(from, to, 1);
+        let (input, _, line) = gencase_fails(test, "bad.xml", &text, &[]);
+        assert_says(&line, &[&at(&input, line_of(&text, to)), says]);
+    }
+    // A group that floats and follows a <motion>.
+    let moving = F.replacen(
+        "</casedef>",
+        r#"<motion><objreal ref="1"><begin mov="1" start="0" /><mvnull id="1" /></objreal></motion></casedef>"#,
+        1,
+    );
+    let (_, _, line) = gencase_fails("floating/moving", "bad.xml", &moving, &[]);
+    assert_says(
+        &line,
+        &["mkbound = 1: the group moves by <motion>; a group either floats or follows a motion"],
+    );
+    // <floatings> in a case without fluid.
+    let dry = {
+        let a = F.find("<setmkfluid").unwrap();
+        let b = F.find("<setmkbound mk=\"1\" />").unwrap();
+        format!("{}{}", &F[..a], &F[b..])
+    };
+    let (_, _, line) = gencase_fails("floating/no_fluid", "bad.xml", &dry, &[]);
+    assert_says(&line, &["the geometry draws no fluid"]);
 }

@@ -1103,3 +1103,127 @@ fn wave_paddle_piston_moves_as_biesel_asks_and_makes_the_mvrectsinu_waves() {
     assert!(worst < 1e-7, "the piston is {worst:e} m off its stroke");
     assert!(surface < 1e-6 && force < 1e-4, "surfaces {surface:e} m, force {force:e}");
 }
+
+/// A floating body and the fluid exchange momentum pair by pair
+/// (`xml_cases/floating/FloatingMomentum_Def.xml`: a water block moving at
+/// (1, 0.5) m/s around a box of 800 kg/m^3 at rest, no gravity, no walls,
+/// 0.05 s). The fluid's momentum (RunFluid.csv) plus the box's (its mass
+/// times its velocity, Floating.csv) stays at its start, (54, 27) kg m/s
+/// per metre, within 1e-9 (measured: 1e-10, the CSV's nine digits), while
+/// the water drags the box along.
+#[test]
+fn floating_body_and_fluid_conserve_momentum() {
+    let d = pipeline(
+        "xml_cases/floating/FloatingMomentum_Def.xml",
+        "floating_momentum",
+        &[],
+        &["--threads", "2"],
+    );
+    let (run, body) = (csv(&d.join("RunFluid.csv")), csv(&d.join("Floating.csv")));
+    let mass = 800.0 * 60.0 * 1e-4;
+    let mut worst = 0.0f64;
+    for r in &run {
+        let b = body
+            .iter()
+            .find(|b| (b[0] - r[0]).abs() < 1e-12)
+            .expect("a Floating.csv row at each output");
+        let p = [r[4] + mass * b[3], r[5] + mass * b[4]];
+        worst = worst.max(((p[0] - 54.0) / 54.0).abs()).max(((p[1] - 27.0) / 54.0).abs());
+    }
+    let last = body.last().unwrap();
+    println!(
+        "floating momentum: {} outputs, fluid + body momentum within {worst:.2e} of its start; the box at ({:.4}, {:.4}) m/s at t = {:.3} s",
+        run.len(),
+        last[3],
+        last[4],
+        last[0]
+    );
+    assert!(run.len() >= 10 && last[0] > 0.049, "the run's outputs");
+    assert!(last[3] > 0.3 && last[4] > 0.15, "the water drags the box: {:?}", &last[3..5]);
+    assert!(worst < 1e-9, "momentum drifts by {worst:.2e}");
+}
+
+/// Archimedes and stability (`xml_cases/floating/FloatingBox_Def.xml`): a
+/// box 0.2 m x 0.1 m of 500 kg/m^3 released 2 cm above its equilibrium in
+/// water 0.3 m deep, turning at 0.5 rad/s, dp = 0.01 m, 1 s. Once settled
+/// (0.5-1 s) the fluid's vertical force on it is its weight M g = 98.1 N/m
+/// within 2 %, its centre lies above Archimedes' z = 0.30 m by the DBC gap
+/// between the fluid and its particles (asserted 0 .. 1.6 dp;
+/// docs/VALIDATION.md "Floating bodies"), and it rocks about upright (its
+/// metacentric height is positive): from its largest angle (measured 2.0
+/// degrees) it turns back to within a quarter of it (0.09 degrees), and
+/// stays within 6 degrees (a torque of the wrong sign capsizes it).
+#[test]
+fn floating_box_settles_at_the_archimedes_draft() {
+    let d = pipeline(
+        "xml_cases/floating/FloatingBox_Def.xml",
+        "floating_box",
+        &[("tmax", "1"), ("tout", "0.25"), ("wy", "0.5")],
+        &["--threads", "2"],
+    );
+    let rows = csv(&d.join("Floating.csv"));
+    // The largest angle, and the smallest after it: back near upright.
+    let (k_max, turned) = rows
+        .iter()
+        .enumerate()
+        .map(|(k, r)| (k, r[5].abs()))
+        .fold((0, 0.0f64), |a, b| if b.1 > a.1 { b } else { a });
+    let back = rows[k_max..].iter().map(|r| r[5].abs()).fold(f64::INFINITY, f64::min);
+    let settled: Vec<&Vec<f64>> = rows.iter().filter(|r| r[0] >= 0.5).collect();
+    let n = settled.len() as f64;
+    let mean = |k: usize| settled.iter().map(|r| r[k]).sum::<f64>() / n;
+    let (cx, cz, fz) = (mean(1), mean(2), mean(8));
+    let weight = 500.0 * 0.2 * 0.1 * 9.81;
+    let above = (cz - 0.30) / 0.01;
+    println!(
+        "floating box: over 0.5-1 s ({} rows) centre ({cx:.5}, {cz:.5}) m ({above:+.2} dp above Archimedes' 0.30 m), fluid force fz {fz:.3} N/m against its weight {weight:.3} ({:+.2} %)",
+        settled.len(),
+        100.0 * (fz / weight - 1.0)
+    );
+    assert!(n >= 40.0, "Floating.csv rows every 0.01 s");
+    assert!((fz / weight - 1.0).abs() < 0.02, "force {fz} against the weight {weight}");
+    assert!(above > 0.0 && above < 1.6, "the centre {cz} m");
+    println!(
+        "floating box: largest angle {turned:.3} deg at t = {:.3} s, then back to {back:.3} deg",
+        rows[k_max][0]
+    );
+    assert!((cx - 0.4).abs() < 0.01, "in place: x {cx}");
+    assert!(
+        turned > 0.5 && turned < 6.0 && back < 0.25 * turned,
+        "it rocks about upright: largest angle {turned} deg, then {back} deg"
+    );
+}
+
+/// The box of `FloatingBox_Def.xml` lifted above the water and thrown at
+/// 3 m/s against the tank's right wall: body-wall contact is not
+/// modelled, so the run stops with that diagnosis (exit 1, no Run.summary)
+/// when the body comes within dp/2 of the wall's particles, and keeps its
+/// last good snapshot. (Where fluid lies between them, a body comes to
+/// rest on the fluid layer instead: a box of 2000 kg/m^3 sinking onto the
+/// floor, docs/VALIDATION.md "Floating bodies".)
+#[test]
+fn box_thrown_against_a_wall_stops_the_run_with_a_diagnosis() {
+    let d = scratch("floating_thrown");
+    let g = gencase(
+        "xml_cases/floating/FloatingBox_Def.xml",
+        &d,
+        &[("lift", "0.12"), ("vx", "3"), ("tmax", "0.3"), ("tout", "0.02")],
+    );
+    assert!(g.status.success());
+    let s = solver(&d, &["--threads", "2"]);
+    let err = String::from_utf8_lossy(&s.stderr);
+    println!("thrown box: {}", err.trim());
+    assert_eq!(s.status.code(), Some(1), "{err}");
+    assert!(!d.join("Run.summary").exists());
+    for says in [
+        "the floating body mk 1 reaches the walls at t = ",
+        "body-wall contact",
+        "is not offered",
+        "Last good snapshot",
+    ] {
+        assert!(err.contains(says), "'{says}' in {err}");
+    }
+    let rows = csv(&d.join("Floating.csv"));
+    let last = rows.last().unwrap();
+    assert!(last[1] > 0.65 && last[0] < 0.15, "it reached the wall at x = 0.8 m: {last:?}");
+}

@@ -314,3 +314,38 @@ fn coupled_verlet_plate_on_the_gpu_matches_the_cpu() {
     assert!(last.0 .1 < -1e-4, "the plate deflects: {}", last.0 .1);
     assert!(worst < 1e-4, "GPU deflection {worst:.2e} off the CPU's");
 }
+
+/// Floating bodies on the GPU (f32; the host moves the bodies from the
+/// impulse the device returns each step) against the CPU (f64): the
+/// momentum case of `xml_cases/floating` (a water block dragging a box
+/// along, no gravity, 0.05 s): the same steps, the box's velocity within
+/// 1e-4 of the water's start speed, and on the GPU too the momentum of
+/// fluid plus box within 1e-5 of its start.
+#[test]
+fn floating_body_on_the_gpu_matches_the_cpu() {
+    if skip() {
+        return;
+    }
+    let case = "xml_cases/floating/FloatingMomentum_Def.xml";
+    let cpu = pipeline(case, "floating_gpu_case_cpu", &[], &["--backend", "cpu"]);
+    let gpu = pipeline(case, "floating_gpu_case_gpu", &[], &["--backend", "gpu"]);
+    assert!(summary_value(&gpu, "backend").starts_with("gpu f32 fluid"));
+    let (sc, sg): (i64, i64) = (
+        summary_value(&cpu, "steps").parse().unwrap(),
+        summary_value(&gpu, "steps").parse().unwrap(),
+    );
+    let (bc, bg) = (csv(&cpu.join("Floating.csv")), csv(&gpu.join("Floating.csv")));
+    let (a, b) = (bc.last().unwrap(), bg.last().unwrap());
+    let dv = ((a[3] - b[3]).powi(2) + (a[4] - b[4]).powi(2)).sqrt() / 1.118;
+    let run = csv(&gpu.join("RunFluid.csv"));
+    let mass = 800.0 * 60.0 * 1e-4;
+    let r = run.last().unwrap();
+    let drift = ((r[4] + mass * b[3] - 54.0).powi(2) + (r[5] + mass * b[4] - 27.0).powi(2)).sqrt() / 60.4;
+    println!(
+        "floating box, CPU {sc} steps, GPU {sg}: box velocity ({:.6}, {:.6}) CPU, ({:.6}, {:.6}) GPU, within {dv:.2e} of the water's speed; GPU momentum within {drift:.2e}",
+        a[3], a[4], b[3], b[4]
+    );
+    assert!((sc - sg).abs() <= 1, "steps {sc} vs {sg}");
+    assert!(dv < 1e-4, "box velocity differs by {dv:e}");
+    assert!(drift < 1e-5, "GPU momentum drift {drift:e}");
+}

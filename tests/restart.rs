@@ -345,7 +345,7 @@ fn restart_refuses_what_it_cannot_continue() {
     bytes[8..12].copy_from_slice(&1u32.to_le_bytes());
     std::fs::write(fresh.join("Restart.bin"), &bytes).unwrap();
     let e = one_line_error(&solver(&fresh, &["--restart"]));
-    assert!(e.contains("restart file version 1, this build reads version 3"), "{e}");
+    assert!(e.contains("restart file version 1, this build reads version 4"), "{e}");
 }
 
 /// Periodic runs continue bit for bit (xml_cases/poiseuille, periodic along
@@ -386,5 +386,20 @@ fn restart_continues_an_mdbc_run_bit_for_bit() {
         &[("dp0", "5e-5")],
         "0.05",
         "0.1",
+    );
+}
+
+/// A run with a floating body continues bit for bit: the checkpoint holds
+/// each body's centre, velocity, angle, angular velocity and last force
+/// (restart file version 4), and Floating.csv is cut back to it
+/// (`xml_cases/floating/FloatingBox_Def.xml`, the box heaving and rocking).
+#[test]
+fn restart_continues_a_floating_body_run_bit_for_bit() {
+    cpu_continues_bit_for_bit(
+        "xml_cases/floating/FloatingBox_Def.xml",
+        "restart_floating",
+        &[("dp", "0.02"), ("wy", "0.5"), ("tout", "0.02")],
+        "0.04",
+        "0.08",
     );
 }

@@ -188,8 +188,24 @@ fn run(args: &Args) -> Result<(), String> {
                 all.walls.len()
             );
         }
+        for b in case.fluid.as_ref().map_or(&[][..], |f| &f.floatings[..]) {
+            let n = all.walls.mk.iter().filter(|&&m| m == b.mk).count();
+            let mass = match b.mass {
+                lpmsph::case::fluid::FloatingMass::Body(m) => m,
+                lpmsph::case::fluid::FloatingMass::Density(r) => r * n as f64 * case.dp * case.dp,
+            };
+            lpmsph::say!(
+                "  {n} wall particles of mk {} are a floating body (<floatings>): mass {mass:.6e} kg per metre",
+                b.mk
+            );
+        }
         if !all.walls.is_empty() {
-            let moving = all.walls.mk.iter().filter(|&&m| motion.iter().any(|o| o.mk == m)).count();
+            let moving = all
+                .walls
+                .mk
+                .iter()
+                .filter(|&&m| case.fluid.as_ref().is_some_and(|f| f.moves(m)))
+                .count();
             lpmsph::say!(
                 "  {} wall particles ({}; {})",
                 all.walls.len(),

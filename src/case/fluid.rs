@@ -295,6 +295,129 @@ impl NormalOp {
     }
 }
 
+/// The mass of a floating body as the case gives it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FloatingMass {
+    /// `<massbody value>`: the body's mass \[kg per metre of thickness\].
+    Body(f64),
+    /// `rhopbody` (attribute or `<rhopbody value>`): its density
+    /// \[kg/m^3\]; the mass is rhopbody n dp^2 over its n particles.
+    Density(f64),
+}
+
+/// A floating body (DualSPHysics `<casedef><floatings><floating>`): the
+/// wall particles of group `mk` move as one rigid body under gravity and
+/// the fluid's force on them (Newton-Euler in the x-z plane).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Floating {
+    /// Source line, for messages.
+    pub line: usize,
+    /// The `<setmkbound>` group.
+    pub mk: u32,
+    /// Its mass.
+    pub mass: FloatingMass,
+    /// `<center x z>`: the centre of mass \[m\] (default: the particles'
+    /// centroid).
+    pub center: Option<[f64; 2]>,
+    /// `<inertia y>`: the moment of inertia about y through the centre
+    /// \[kg m^2 per metre\] (default: sum m_p |r_p - c|^2 of the particles).
+    pub inertia: Option<f64>,
+    /// `<velini x z>`: the initial velocity \[m/s\].
+    pub velini: [f64; 2],
+    /// `<omegaini y>`: the initial angular velocity about y \[rad/s\]
+    /// (positive turns x towards -z, as DualSPHysics' y axis does).
+    pub omegaini: f64,
+}
+
+/// Reads `<casedef><floatings>`: the floating bodies, each on a wall
+/// group of `bound_mks`.
+pub(super) fn parse_floatings(cx: &Ctx, el: &Element, bound_mks: &[u32], warnings: &mut Vec<String>) -> R<Vec<Floating>> {
+    cx.check(el, &[], &["floating"])?;
+    let mut out: Vec<Floating> = Vec::new();
+    for e in &el.children {
+        cx.check(
+            e,
+            &["mkbound", "rhopbody", "property"],
+            &["massbody", "rhopbody", "center", "inertia", "velini", "omegaini"],
+        )?;
+        let mk = cx
+            .u32_attr(e, "mkbound")?
+            .ok_or_else(|| cx.err(e, "missing attribute 'mkbound' (the <setmkbound> group that floats)".into()))?;
+        if !bound_mks.contains(&mk) {
+            return Err(cx.err(e, format!("mkbound = {mk}: no <setmkbound mk=\"{mk}\"> draws walls of that group")));
+        }
+        if out.iter().any(|f| f.mk == mk) {
+            return Err(cx.err(e, format!("mkbound = {mk}: the group floats twice (one <floating> per group)")));
+        }
+        if cx.attr(e, "property").is_some() {
+            warnings.push(
+                cx.err(
+                    e,
+                    "property left out: it names the contact material of DualSPHysics' DEM or Chrono, which are not offered".into(),
+                )
+                .to_string(),
+            );
+        }
+        let value = |c: &Element| -> R<f64> {
+            cx.check(c, &["value", "comment", "units_comment"], &[])?;
+            cx.positive(c, "value")
+        };
+        let mass_el = cx.one_child(e, "massbody")?;
+        let rho_el = cx.one_child(e, "rhopbody")?;
+        let rho_attr = match cx.attr(e, "rhopbody") {
+            Some(_) => Some(cx.positive(e, "rhopbody")?),
+            None => None,
+        };
+        let mass = match (mass_el, rho_el, rho_attr) {
+            (Some(m), None, None) => FloatingMass::Body(value(m)?),
+            (None, Some(r), None) => FloatingMass::Density(value(r)?),
+            (None, None, Some(r)) => FloatingMass::Density(r),
+            (None, None, None) => return Err(cx.err(e, "the body needs its mass: give <massbody value> or rhopbody".into())),
+            _ => return Err(cx.err(e, "give the mass once: <massbody>, <rhopbody> or the rhopbody attribute".into())),
+        };
+        let center = match cx.one_child(e, "center")? {
+            Some(c) => Some(cx.point(c, &["comment", "units_comment"])?),
+            None => None,
+        };
+        let inertia = match cx.one_child(e, "inertia")? {
+            None => None,
+            Some(c) => {
+                cx.check(c, &["x", "y", "z", "comment", "units_comment"], &[])?;
+                for k in ["x", "z"] {
+                    cx.opt_f64(c, k)?;
+                }
+                Some(cx.positive(c, "y")?)
+            }
+        };
+        let velini = match cx.one_child(e, "velini")? {
+            Some(c) => cx.point(c, &["comment", "units_comment"])?,
+            None => [0.0; 2],
+        };
+        let omegaini = match cx.one_child(e, "omegaini")? {
+            None => 0.0,
+            Some(c) => {
+                cx.check(c, &["x", "y", "z", "comment", "units_comment"], &[])?;
+                for k in ["x", "z"] {
+                    if cx.opt_f64(c, k)?.unwrap_or(0.0) != 0.0 {
+                        return Err(cx.err(c, format!("{k} must be 0: in 2D (x-z) a body turns about y only")));
+                    }
+                }
+                cx.opt_f64(c, "y")?.unwrap_or(0.0)
+            }
+        };
+        out.push(Floating {
+            line: e.line,
+            mk,
+            mass,
+            center,
+            inertia,
+            velini,
+            omegaini,
+        });
+    }
+    Ok(out)
+}
+
 /// Reads DualSPHysics' `<special><initialize>`: the mDBC normal
 /// operations (`boundnormal_set`, `boundnormal_plane`,
 /// `boundnormal_sphere`) on the wall groups `bound_mks`. Fluid velocities
@@ -628,8 +751,9 @@ pub(super) fn parse_sph_options<'e>(cx: &Ctx, get: &dyn Fn(&str) -> Option<(&'e 
     // DualSPHysics options that a file may carry at their "off" values.
     // SavePosDouble (and its old name PosDouble): positions are kept in
     // float64 on the CPU and written so; RigidAlgorithm and FtPause:
-    // floating bodies only (none here); WrnPartsOut: exclusions are always
-    // reported; SlipMode: mDBC only (the warnings are gencase's).
+    // floating bodies only (checked with <floatings> by parse_case);
+    // WrnPartsOut: exclusions are always reported (the warnings are
+    // gencase's).
     for k in ["SavePosDouble", "PosDouble", "RigidAlgorithm", "FtPause", "WrnPartsOut"] {
         num(k)?;
     }

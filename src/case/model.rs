@@ -775,6 +775,20 @@ pub struct FluidSetup {
     /// mDBC normal operations (DualSPHysics `<special><initialize>`
     /// `boundnormal_*`), in order; used with `Boundary 2`.
     pub normals: Vec<super::fluid::NormalOp>,
+    /// Floating bodies (DualSPHysics `<casedef><floatings>`).
+    pub floatings: Vec<super::fluid::Floating>,
+    /// DualSPHysics `FtPause` \[s\]: the floating bodies are held still
+    /// until this time (0: they move from the start).
+    pub ft_pause: f64,
+}
+
+impl FluidSetup {
+    /// True when wall group `mk` moves: by `<motion>` or as a floating
+    /// body. Moving groups come after the fixed walls (`gen::fill`), one
+    /// contiguous range of moving dummies in the fluid's backends.
+    pub fn moves(&self, mk: u32) -> bool {
+        self.motion.iter().any(|o| o.mk == mk) || self.floatings.iter().any(|b| b.mk == mk)
+    }
 }
 
 /// `<parameters><simulationdomain>` (DualSPHysics): each bound of the

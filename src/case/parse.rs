@@ -152,7 +152,6 @@ impl Ctx<'_> {
 /// have done, for its one-line error (instead of "unknown element").
 fn not_offered(name: &str) -> Option<&'static str> {
     Some(match name {
-        "floatings" => "DualSPHysics floating bodies are not offered here (a moving solid is an LPM <solid>)",
         "drawfilestl" | "drawfileply" | "drawfilevtk" | "drawfilecsv" => {
             "geometry from files (STL, PLY, VTK, CSV) is not offered here: draw with <drawbox>, <drawpolygon>, <drawcircle>"
         }
@@ -291,6 +290,7 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             "collisions",
             "initials",
             "motion",
+            "floatings",
         ],
     )?;
 
@@ -1108,14 +1108,62 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             }
         };
         super::motion::apply_paddles(&cx, &mut motion, &paddles)?;
+        // Floating bodies: fluid-only cases, groups that no <motion> moves.
+        let floatings = match cx.one_child(casedef, "floatings")? {
+            None => Vec::new(),
+            Some(fl) => {
+                if !no_solid {
+                    return Err(cx.err(
+                        fl,
+                        "<floatings> with an LPM solid: floating bodies are offered in fluid-only cases (the solid's particles are the fluid's moving boundary in a coupled case)".into(),
+                    ));
+                }
+                let list = super::fluid::parse_floatings(&cx, fl, &bound_mks, &mut warnings)?;
+                for b in &list {
+                    if motion.iter().any(|o| o.mk == b.mk) {
+                        let el = fl.children.iter().find(|c| c.line == b.line).unwrap_or(fl);
+                        return Err(cx.err(
+                            el,
+                            format!(
+                                "mkbound = {}: the group moves by <motion>; a group either floats or follows a motion",
+                                b.mk
+                            ),
+                        ));
+                    }
+                }
+                list
+            }
+        };
+        if let Some((el, v)) = map.get("RigidAlgorithm") {
+            if !floatings.is_empty() && cx.num(el, "value", v)? != 1.0 {
+                return Err(cx.err(
+                    el,
+                    format!("RigidAlgorithm = {v}: the floating bodies move by the SPH forces (1); DEM (2) and Chrono (3) contacts are not offered"),
+                ));
+            }
+        }
+        let ft_pause = match map.get("FtPause") {
+            Some((el, v)) => {
+                let t = cx.num(el, "value", v)?;
+                if !(t >= 0.0) {
+                    return Err(cx.err(el, format!("FtPause = {t}: expected a time of at least 0 s")));
+                }
+                t
+            }
+            None => 0.0,
+        };
         // mDBC normals: on fixed walls, and asked for by Boundary 2.
         for op in &normal_ops {
-            if let Some(m) = op.mk.iter().find(|m| motion.iter().any(|o| o.mk == **m)) {
+            if let Some(m) = op
+                .mk
+                .iter()
+                .find(|m| motion.iter().any(|o| o.mk == **m) || floatings.iter().any(|b| b.mk == **m))
+            {
                 let e = initialize_el.expect("ops come from <initialize>");
                 let el = e.children.iter().find(|c| c.line == op.line).unwrap_or(e);
                 return Err(cx.err(
                     el,
-                    format!("mkbound {m} moves (<motion>): mDBC normals are offered on fixed walls only (a moving wall stays DBC)"),
+                    format!("mkbound {m} moves (<motion> or <floatings>): mDBC normals are offered on fixed walls only (a moving wall stays DBC)"),
                 ));
             }
         }
@@ -1151,6 +1199,8 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             periodic[axis] = true;
         }
         Some(FluidSetup {
+            floatings,
+            ft_pause,
             normals: normal_ops,
             periodic,
             motion,
@@ -1172,6 +1222,12 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             return Err(cx.err(
                 w,
                 "<wavepaddles> move boundaries of a fluid, but the geometry draws no fluid (<setmkfluid>)".into(),
+            ));
+        }
+        if let Some(fl) = cx.one_child(casedef, "floatings")? {
+            return Err(cx.err(
+                fl,
+                "<floatings> float in a fluid, but the geometry draws no fluid (<setmkfluid>)".into(),
             ));
         }
         if let Some(i) = initialize_el {

@@ -238,10 +238,11 @@ pub fn build_case_particles(case: &Case) -> Result<CaseParticles, CaseError> {
             SiteKind::Solid => {}
         }
     }
-    // Moving boundary groups (<motion>) after the fixed walls, each group
-    // in its order: the fluid's backends hold them as one contiguous range.
-    if let Some(f) = case.fluid.as_ref().filter(|f| !f.motion.is_empty()) {
-        let moving = |mk: u32| f.motion.iter().any(|o| o.mk == mk);
+    // Moving boundary groups (<motion>, <floatings>) after the fixed walls,
+    // each group in its order: the fluid's backends hold them as one
+    // contiguous range.
+    if let Some(f) = case.fluid.as_ref().filter(|f| !f.motion.is_empty() || !f.floatings.is_empty()) {
+        let moving = |mk: u32| f.moves(mk);
         let order: Vec<usize> = (0..walls.mk.len())
             .filter(|&i| !moving(walls.mk[i]))
             .chain((0..walls.mk.len()).filter(|&i| moving(walls.mk[i])))

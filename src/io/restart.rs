@@ -20,7 +20,7 @@ use std::path::Path;
 pub const MAGIC: &[u8; 8] = b"LPMSPHRS";
 /// Restart format version (2: ends with a checksum; 3: the fluid's Verlet
 /// state one step back).
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
 /// Name of the restart file in a run's output directory.
 pub const FILE_NAME: &str = "Restart.bin";
 
@@ -84,6 +84,9 @@ pub struct FluidLoop {
     /// Coupled runs: hydrodynamic force on each solid particle over the last
     /// interval \[N\] (the next `Fsi.csv` row reports it).
     pub forces: Vec<[f64; 2]>,
+    /// Floating bodies: each one's centre, velocity, angle, angular
+    /// velocity, force and torque (`solver::floating::Body::state`).
+    pub bodies: Vec<[f64; 9]>,
 }
 
 /// A run's state at one output.
@@ -244,6 +247,8 @@ pub fn encode(r: &Restart) -> Vec<u8> {
                     e.pod(&p.rho);
                 }
             }
+            e.u64(f.bodies.len() as u64);
+            e.pod(&f.bodies);
         }
     }
     e.bytes(b"END.");
@@ -376,6 +381,8 @@ pub fn decode(data: &[u8], file: &str) -> Result<Restart, CaseError> {
         } else {
             None
         };
+        let nb = d.u64("floating body count")? as usize;
+        let bodies = d.pod(nb, "floating bodies")?;
         Some(FluidLoop {
             state: FluidState {
                 pos,
@@ -391,6 +398,7 @@ pub fn decode(data: &[u8], file: &str) -> Result<Restart, CaseError> {
             coupling: [c[0], c[1], c[2]],
             next_row,
             forces,
+            bodies,
         })
     } else {
         None

@@ -341,6 +341,7 @@ impl<F: CoupledFluid> Coupling<F> {
             coupling: [self.next_sync, self.syncs, self.max_substeps],
             next_row: self.next_row,
             forces: self.forces.clone(),
+            bodies: Vec::new(),
         }
     }
 

@@ -181,11 +181,7 @@ pub fn build(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidResolved
     // gen::fill) are moving DBC particles: the run sets their place and
     // velocity at every step (MovingWalls).
     for (p, mk) in all.walls.pos.iter().zip(&all.walls.mk) {
-        kind.push(if f.motion.iter().any(|o| o.mk == *mk) {
-            FluidKind::Solid
-        } else {
-            FluidKind::Bound
-        });
+        kind.push(if f.moves(*mk) { FluidKind::Solid } else { FluidKind::Bound });
         pos.push(*p);
     }
     // The LPM solid of a coupled case: moving DBC dummies (paper Eq. 18-20).
@@ -225,12 +221,16 @@ pub fn ghost_vectors(f: &FluidSetup, all: &CaseParticles, h: f64, dp: f64) -> Ve
 
 /// The fluid's outputs: `vtk/PartFluid_NNNN.vtu` (fluid and wall
 /// particles; a coupled solid is in the solid's `Part_NNNN.vtu`),
-/// `PartFluid.pvd`, `RunFluid.csv` and `Gauges.csv`.
+/// `PartFluid.pvd`, `RunFluid.csv`, `Gauges.csv` and, with floating
+/// bodies, `Floating.csv`.
 pub struct FluidOutputs {
     out: PathBuf,
     run_csv: BufWriter<File>,
     gauges: Option<crate::case::fluid::Gauges>,
     gauge_csv: Option<BufWriter<File>>,
+    /// One row per output and gauge time: each floating body's centre,
+    /// velocity, angle, angular velocity and the fluid's force and torque.
+    floating_csv: Option<BufWriter<File>>,
     pvd: Vec<(f64, String)>,
     /// Next row of the gauges with the common interval (kept in the
     /// restart file).
@@ -266,7 +266,7 @@ impl FluidOutputs {
         let files = resume.map(|r| r.1);
         match resume {
             None => {
-                for stale in ["RunFluid.csv", "Gauges.csv", "PartFluid.pvd"] {
+                for stale in ["RunFluid.csv", "Gauges.csv", "Floating.csv", "PartFluid.pvd"] {
                     let _ = std::fs::remove_file(out.join(stale));
                 }
             }
@@ -283,6 +283,22 @@ impl FluidOutputs {
             )
             .map_err(err)?;
         }
+        let floating_csv = if f.floatings.is_empty() {
+            None
+        } else {
+            let (mut w, fresh) = super::outputs::open_csv(out, "Floating.csv", files)?;
+            if fresh {
+                let mut head = String::from("time [s]");
+                for b in &f.floatings {
+                    let m = b.mk;
+                    head.push_str(&format!(
+                        ",mk{m} cx [m],mk{m} cz [m],mk{m} vx [m/s],mk{m} vz [m/s],mk{m} angle [deg],mk{m} omega [rad/s],mk{m} fx [N/m],mk{m} fz [N/m],mk{m} torque [N m/m]"
+                    ));
+                }
+                writeln!(w, "{head}").map_err(err)?;
+            }
+            Some(w)
+        };
         let gauge_csv = match &f.gauges {
             Some(g) => {
                 let (mut w, fresh) = super::outputs::open_csv(out, "Gauges.csv", files)?;
@@ -311,6 +327,7 @@ impl FluidOutputs {
             run_csv,
             gauges: f.gauges.clone(),
             gauge_csv,
+            floating_csv,
             pvd: resume.map(|r| r.0.pvd.clone()).unwrap_or_default(),
             next_gauge: resume.map(|r| r.0.next_gauge).unwrap_or(0.0),
             next_own: f.gauges.as_ref().map_or(Vec::new(), |g| {
@@ -544,7 +561,31 @@ impl FluidOutputs {
         if let Some(w) = self.gauge_csv.as_mut() {
             w.flush().map_err(err)?;
         }
+        if let Some(w) = self.floating_csv.as_mut() {
+            w.flush().map_err(err)?;
+        }
         Ok(())
+    }
+
+    /// A row of `Floating.csv` at `time` (nothing without floating bodies).
+    pub fn floating_row(&mut self, time: f64, bodies: &[super::floating::Body]) -> Result<(), String> {
+        let Some(w) = self.floating_csv.as_mut() else { return Ok(()) };
+        let mut row = format!("{time:.9e}");
+        for b in bodies {
+            row.push_str(&format!(
+                ",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
+                b.center[0],
+                b.center[1],
+                b.vel[0],
+                b.vel[1],
+                b.angle.to_degrees(),
+                b.omega,
+                b.force[0],
+                b.force[1],
+                b.torque
+            ));
+        }
+        writeln!(w, "{row}").map_err(|e| format!("{}: {e}", self.out.join("Floating.csv").display()))
     }
 }
 
@@ -651,6 +692,36 @@ pub fn run_fluid(
     }
     log_fluid(case, f, all, &r);
     let mut moving = MovingWalls::new(f, all, r.periodic);
+    let mut floating = super::floating::FloatingBodies::new(&f.floatings, all, case.dp, f.ft_pause, |mk| !f.moves(mk))?;
+    // Which particle of the moving range floats (the rest follow <motion>).
+    let floats: Vec<bool> = all
+        .walls
+        .mk
+        .iter()
+        .filter(|&&mk| f.moves(mk))
+        .map(|&mk| f.floatings.iter().any(|b| b.mk == mk))
+        .collect();
+    if let (Some(fb), Some((r, _))) = (&mut floating, resume_fluid) {
+        fb.restore(&r.bodies)?;
+    }
+    if let Some(fb) = &floating {
+        for b in &fb.bodies {
+            log::info!(
+                "floating body mk {}: {} particles, mass {:.6e} kg/m, centre ({:.6e}, {:.6e}) m, inertia {:.6e} kg m^2/m{}",
+                b.mk,
+                (0..fb.len()).filter(|&k| fb.bodies[fb.body_of(k)].mk == b.mk).count(),
+                b.mass,
+                b.center[0],
+                b.center[1],
+                b.inertia,
+                if f.ft_pause > 0.0 {
+                    format!(", held until FtPause = {} s", f.ft_pause)
+                } else {
+                    String::new()
+                }
+            );
+        }
+    }
     if let Some(m) = &mut moving {
         // Before the run: the motion sampled over the run keeps the walls
         // in the domain (each step checks it again), and its top speed.
@@ -701,6 +772,9 @@ pub fn run_fluid(
             let view = fl.dyn_mut().view();
             if output_due || gauge_due {
                 outputs.gauges(&view, output_due)?;
+                if let Some(fb) = &floating {
+                    outputs.floating_row(time, &fb.bodies)?;
+                }
             }
             if output_due {
                 outputs.snapshot(&view, wall0 + start.elapsed().as_secs_f64(), &progress.line(time))?;
@@ -725,6 +799,7 @@ pub fn run_fluid(
                         next_out,
                         next_gauge: outputs.next_gauge(),
                         pvd: outputs.pvd().to_vec(),
+                        bodies: floating.as_ref().map_or(Vec::new(), |fb| fb.states()),
                         ..Default::default()
                     }),
                     ..Default::default()
@@ -745,18 +820,51 @@ pub fn run_fluid(
         } else {
             f64::INFINITY
         };
-        let stepped = match &mut moving {
-            // Moving walls: one step at a time, each from the walls' place
-            // and velocity at its start.
-            Some(m) => {
-                let b = fl.coupled_mut();
-                let (p, v) = m.at(b.time());
-                m.check_inside(&p, r.domain, b.time())
-                    .and_then(|_| b.set_solid_motion(&p, &v))
-                    .and_then(|_| b.step_with(&mut |dt| dt))
-                    .map(|_| ())
-            }
-            None => fl.dyn_mut().advance(target, if gpu { STOP_CHECK_STEPS } else { 1 }).map(|_| ()),
+        let stepped = if moving.is_some() || floating.is_some() {
+            // Moving walls and floating bodies: one step at a time, each
+            // from the walls' and bodies' place and velocity at its start;
+            // the bodies then move by the fluid's impulse of the step.
+            let b = fl.coupled_mut();
+            let t = b.time();
+            (|| -> Result<(), String> {
+                let (mut mp, mut mv) = match &mut moving {
+                    Some(m) => {
+                        let (p, v) = m.at(t);
+                        m.check_inside(&p, r.domain, t)?;
+                        (p.into_iter(), v.into_iter())
+                    }
+                    None => (Vec::new().into_iter(), Vec::new().into_iter()),
+                };
+                let (fp, fv) = floating.as_ref().map_or((Vec::new(), Vec::new()), |fb| fb.poses());
+                if let Some(fb) = &floating {
+                    fb.check_contact(&fp, t)?;
+                    check_body_inside(&fp, r.domain, t, fb)?;
+                }
+                let (mut fpi, mut fvi) = (fp.iter(), fv.iter());
+                let (mut p, mut v) = (Vec::with_capacity(floats.len()), Vec::with_capacity(floats.len()));
+                for &fk in &floats {
+                    let (x, u) = if fk {
+                        (
+                            *fpi.next().expect("a pose per floating particle"),
+                            *fvi.next().expect("a velocity each"),
+                        )
+                    } else {
+                        (mp.next().expect("a place per moving particle"), mv.next().expect("a velocity each"))
+                    };
+                    p.push(x);
+                    v.push(u);
+                }
+                b.set_solid_motion(&p, &v)?;
+                let dt = b.step_with(&mut |dt| dt)?;
+                if let Some(fb) = &mut floating {
+                    let imp = b.take_impulse()?;
+                    let imp: Vec<[f64; 2]> = imp.iter().zip(&floats).filter(|(_, &fk)| fk).map(|(j, _)| *j).collect();
+                    fb.advance(&imp, &fp, dt, case.gravity, b.time());
+                }
+                Ok(())
+            })()
+        } else {
+            fl.dyn_mut().advance(target, if gpu { STOP_CHECK_STEPS } else { 1 }).map(|_| ())
         };
         let b = fl.dyn_mut();
         stepped.map_err(|e| {
@@ -814,6 +922,39 @@ pub fn run_fluid(
         residual: f64::NAN,
         stopped,
     })
+}
+
+/// `Err` naming the body, the time and the place when a floating particle
+/// at `pos` is outside `domain` (the fluid's cell list would not see it).
+fn check_body_inside(pos: &[[f64; 2]], domain: ([f64; 2], [f64; 2]), t: f64, fb: &super::floating::FloatingBodies) -> Result<(), String> {
+    leaves_domain(
+        pos,
+        domain,
+        t,
+        |k| format!("the floating body mk {} leaves", fb.bodies[fb.body_of(k)].mk),
+        "",
+    )
+}
+
+/// `Err` when a particle at `pos` lies outside `domain` at `t`: `who(k)`
+/// names particle k's group with its verb ("the moving walls of mk 1
+/// leave"), `hint` ends the
+/// advice.
+fn leaves_domain(pos: &[[f64; 2]], domain: ([f64; 2], [f64; 2]), t: f64, who: impl Fn(usize) -> String, hint: &str) -> Result<(), String> {
+    let (lo, hi) = domain;
+    match pos.iter().position(|p| !(p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1])) {
+        None => Ok(()),
+        Some(k) => Err(format!(
+            "{} the domain ({}, {}) .. ({}, {}) at t = {t:.6e} s (a particle at ({:.6e}, {:.6e})): enlarge pointmin/pointmax or the <simulationdomain>{hint}",
+            who(k),
+            lo[0],
+            lo[1],
+            hi[0],
+            hi[1],
+            pos[k][0],
+            pos[k][1]
+        )),
+    }
 }
 
 /// Most GPU fluid steps between two looks at a stop request (a few
@@ -894,20 +1035,13 @@ impl MovingWalls {
     /// `domain`, where the fluid's cell list does not see it (DualSPHysics
     /// stops a run whose moving boundaries leave the domain, too).
     pub fn check_inside(&self, pos: &[[f64; 2]], domain: ([f64; 2], [f64; 2]), t: f64) -> Result<(), String> {
-        let (lo, hi) = domain;
-        match pos.iter().position(|p| !(p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1])) {
-            None => Ok(()),
-            Some(k) => Err(format!(
-                "the moving walls of mk {} leave the domain ({}, {}) .. ({}, {}) at t = {t:.6e} s (a particle at ({:e}, {:e})): enlarge pointmin/pointmax or the <simulationdomain>, or check the <motion>",
-                self.objects[self.parts[k].0].mk,
-                lo[0],
-                lo[1],
-                hi[0],
-                hi[1],
-                pos[k][0],
-                pos[k][1]
-            )),
-        }
+        leaves_domain(
+            pos,
+            domain,
+            t,
+            |k| format!("the moving walls of mk {} leave", self.objects[self.parts[k].0].mk),
+            ", or check the <motion>",
+        )
     }
 
     /// The motion sampled 2000 times over [0, `t_max`]: `Err` from

@@ -4,6 +4,7 @@
 
 pub mod boundary;
 pub mod coupling;
+pub mod floating;
 pub mod fluid_run;
 pub mod outputs;
 pub mod run;
