@@ -515,6 +515,7 @@ mod tests {
                 pvd: vec![(0.0, "vtk/PartFluid_0000.vtu".into())],
                 coupling: [7, 2, 4],
                 forces: vec![[1.0, -2.0]],
+                bodies: vec![[0.4, 0.3, 0.01, -0.02, 0.05, 0.1, 2.0, 98.1, -0.5]],
                 ..Default::default()
             }),
         };
@@ -534,7 +535,7 @@ mod tests {
         old[8..12].copy_from_slice(&1u32.to_le_bytes());
         let e = decode(&old, "Restart.bin").unwrap_err().to_string();
         assert!(
-            e.contains("version 1, this build reads version 3") && e.contains("rerun from the start"),
+            e.contains(&format!("version 1, this build reads version {VERSION}")) && e.contains("rerun from the start"),
             "{e}"
         );
     }
