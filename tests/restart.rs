@@ -326,7 +326,7 @@ fn restart_refuses_what_it_cannot_continue() {
     let e = one_line_error(&solver(&fresh, &["--time-max", "0"]));
     assert!(e.contains("--time-max"), "{e}");
     // A corrupt restart file: cut after its header, ...
-    std::fs::write(fresh.join("Restart.bin"), b"LPMSPHRS\x03\x00\x00\x00").unwrap();
+    std::fs::write(fresh.join("Restart.bin"), b"LPMSPHRS\x04\x00\x00\x00").unwrap();
     let e = one_line_error(&solver(&fresh, &["--restart"]));
     assert!(e.contains("Restart.bin") && e.contains("truncated"), "{e}");
     // ... or a real one with a byte changed in the middle of the state
