@@ -65,5 +65,8 @@ if [ "$solid" = yes ]; then
     echo "ParaView: open $out/Part.pvd (particles as points; colour by Sigma1, Damage or Displacement)"
 fi
 if [ -f "$out/PartFluid.pvd" ]; then
-    echo "ParaView: open $out/PartFluid.pvd (fluid and wall particles; colour by Vel, Press or Rhop); gauges in $out/Gauges.csv"
+    echo "ParaView: open $out/PartFluid.pvd (fluid and wall particles; colour by Vel, Press or Rhop)"
 fi
+[ -f "$out/Gauges.csv" ] && echo "gauges: $out/Gauges.csv"
+[ -f "$out/Floating.csv" ] && echo "floating bodies (centre, velocity, angle, force): $out/Floating.csv"
+true
