@@ -539,11 +539,7 @@ impl CpuFluid {
                     if this.kind[j] != FluidKind::Fluid {
                         return;
                     }
-                    let pj = if periodic {
-                        this.set.periodic.image(g, this.pos[j])
-                    } else {
-                        this.pos[j]
-                    };
+                    let pj = this.pos_from(g, j);
                     let d = [g[0] - pj[0], g[1] - pj[1]];
                     let r2 = d[0] * d[0] + d[1] * d[1];
                     // A fluid particle on the node itself counts (W(0), no

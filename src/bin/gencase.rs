@@ -190,10 +190,7 @@ fn run(args: &Args) -> Result<(), String> {
         }
         for b in case.fluid.as_ref().map_or(&[][..], |f| &f.floatings[..]) {
             let n = all.walls.mk.iter().filter(|&&m| m == b.mk).count();
-            let mass = match b.mass {
-                lpmsph::case::fluid::FloatingMass::Body(m) => m,
-                lpmsph::case::fluid::FloatingMass::Density(r) => r * n as f64 * case.dp * case.dp,
-            };
+            let mass = b.mass_of(n, case.dp);
             lpmsph::say!(
                 "  {n} wall particles of mk {} are a floating body (<floatings>): mass {mass:.6e} kg per metre",
                 b.mk

@@ -329,6 +329,17 @@ pub struct Floating {
     pub omegaini: f64,
 }
 
+impl Floating {
+    /// The body's mass \[kg per metre\] over its `n` particles of spacing
+    /// `dp` (rhopbody n dp^2 when given by density).
+    pub fn mass_of(&self, n: usize, dp: f64) -> f64 {
+        match self.mass {
+            FloatingMass::Body(m) => m,
+            FloatingMass::Density(r) => r * n as f64 * dp * dp,
+        }
+    }
+}
+
 /// Reads `<casedef><floatings>`: the floating bodies, each on a wall
 /// group of `bound_mks`.
 pub(super) fn parse_floatings(cx: &Ctx, el: &Element, bound_mks: &[u32], warnings: &mut Vec<String>) -> R<Vec<Floating>> {

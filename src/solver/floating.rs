@@ -25,7 +25,7 @@
 //! not modelled: a body particle that comes within dp/2 of a fixed wall
 //! particle stops the run with that diagnosis.
 
-use crate::case::fluid::{Floating, FloatingMass};
+use crate::case::fluid::Floating;
 use crate::model::walls::CaseParticles;
 use std::collections::HashMap;
 
@@ -116,10 +116,7 @@ impl FloatingBodies {
                 return Err(format!("floating body mk {} (line {}): the group has no particles", f.mk, f.line));
             }
             let n = pts.len() as f64;
-            let mass = match f.mass {
-                FloatingMass::Body(m) => m,
-                FloatingMass::Density(r) => r * n * dp * dp,
-            };
+            let mass = f.mass_of(pts.len(), dp);
             let centroid = pts.iter().fold([0.0; 2], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
             let center = f.center.unwrap_or(centroid);
             let inertia = f.inertia.unwrap_or_else(|| {

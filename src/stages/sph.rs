@@ -791,8 +791,7 @@ impl GhostSums {
         if !(a11 >= m.threshold) {
             return None;
         }
-        let det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
-            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+        let det = det3(a);
         let rho = if det.abs() >= MDBC_DETERM_LIMIT {
             // Cramer's rule: rho_g - rho0 and minus the gradient.
             let b = &self.b;
@@ -801,8 +800,7 @@ impl GhostSums {
                 for (r, row) in m3.iter_mut().enumerate() {
                     row[k] = b[r];
                 }
-                m3[0][0] * (m3[1][1] * m3[2][2] - m3[1][2] * m3[2][1]) - m3[0][1] * (m3[1][0] * m3[2][2] - m3[1][2] * m3[2][0])
-                    + m3[0][2] * (m3[1][0] * m3[2][1] - m3[1][1] * m3[2][0])
+                det3(&m3)
             };
             let (rg, gx, gz) = (col(0) / det, -col(1) / det, -col(2) / det);
             // x_b - x_g = -normal.
@@ -819,6 +817,13 @@ impl GhostSums {
         };
         Some((rho, vel))
     }
+}
+
+/// Determinant of a 3 x 3 matrix (rows), by the first row's cofactors
+/// (WGSL's `determinant` on the GPU).
+fn det3(m: &[[f64; 3]; 3]) -> f64 {
+    m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
 }
 
 #[cfg(test)]
