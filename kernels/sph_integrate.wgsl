@@ -21,6 +21,9 @@
 override CORRECTOR: bool = false;
 override SHIFT: bool = false;
 override DAMP: bool = false;
+// mDBC on moving walls: a solid dummy moves with its own velocity, which
+// sph_mdbc saved in motion[] before giving it the no-slip one.
+override SOLID_MDBC: bool = false;
 
 @group(0) @binding(0) var<storage, read_write> pos: array<vec2<f32>>;
 @group(0) @binding(1) var<storage, read_write> vel: array<vec2<f32>>;
@@ -33,6 +36,15 @@ override DAMP: bool = false;
 @group(0) @binding(16) var<storage, read_write> fs: array<atomic<u32>>;
 @group(0) @binding(17) var<storage, read_write> impulse: array<vec2<f32>>;
 @group(0) @binding(18) var<storage, read> shift: array<vec4<f32>>;
+@group(0) @binding(20) var<storage, read> motion: array<vec2<f32>>;
+
+// The velocity that moves solid dummy i: its own (SOLID_MDBC) or v.
+fn own_velocity(i: u32, v: vec2<f32>) -> vec2<f32> {
+    if (SOLID_MDBC) {
+        return motion[i - SOLID_A];
+    }
+    return v;
+}
 
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -59,7 +71,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             pos[i] = r0 + 0.5 * dt * v0;
         } else {
             if (is_solid(i)) {
-                pos[i] = r0 + 0.5 * dt * v0;
+                pos[i] = r0 + 0.5 * dt * own_velocity(i, v0);
             }
             if (r < 0.0) {
                 r = 0.0;
@@ -77,7 +89,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     if (!is_fluid(inf)) {
         rho[i] = max(r, 0.0);
         if (is_solid(i)) {
-            pos[i] = pos0[i] + dt * vel0[i];
+            pos[i] = pos0[i] + dt * own_velocity(i, vel0[i]);
             impulse[i - SOLID_A] += dt * a.xy;
         } else {
             vel[i] = vec2<f32>(0.0);

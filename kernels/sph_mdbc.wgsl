@@ -12,10 +12,15 @@
 // NOSLIP also the velocity 2 v_wall - v_g (v_wall = 0: fixed walls) from
 // the Shepard mean v_g = sum V W v_j / A11. A particle whose A11 is below
 // MDBC_THRESHOLD keeps its state. Only walls are written, only fluid read.
+// Moving walls and floating bodies (the solid dummies SOLID_A..SOLID_B,
+// override SOLID_MDBC): each first saves its own velocity (set by the host
+// for the step) in motion[], which moves it over the step, and takes it as
+// v_wall; their ghost-node vectors turn with them (the host rewrites them).
 // CPU twin: CpuFluid::mdbc_correct with stages::sph::GhostSums.
 
 override NOSLIP: bool = false;
 override MDBC_THRESHOLD: f32 = 0.0;
+override SOLID_MDBC: bool = false;
 
 @group(0) @binding(0) var<storage, read> pos: array<vec2<f32>>;
 @group(0) @binding(1) var<storage, read_write> vel: array<vec2<f32>>;
@@ -27,12 +32,18 @@ override MDBC_THRESHOLD: f32 = 0.0;
 @group(0) @binding(15) var<storage, read> order: array<u32>;
 @group(0) @binding(16) var<storage, read_write> fs: array<atomic<u32>>;
 @group(0) @binding(19) var<storage, read> normal: array<vec2<f32>>;
+@group(0) @binding(20) var<storage, read_write> motion: array<vec2<f32>>;
 
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let i = linear_index(gid, nwg);
     if (i >= fp.n || halted()) {
         return;
+    }
+    var vw = vec2<f32>(0.0);
+    if (SOLID_MDBC && is_solid(i)) {
+        vw = vel[i];
+        motion[i - SOLID_A] = vw;
     }
     let nb = normal[i];
     let inf = info[i];
@@ -98,6 +109,6 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     rho[i] = r;
     press[i] = pressure_of(r);
     if (NOSLIP) {
-        vel[i] = select(vec2<f32>(0.0), -vs / a11, a11 > 0.0);
+        vel[i] = select(vw, 2.0 * vw - vs / a11, a11 > 0.0);
     }
 }

@@ -23,6 +23,9 @@
 override VERLET_STEPS: u32 = 40u;
 override SHIFT: bool = false;
 override DAMP: bool = false;
+// mDBC on moving walls: a solid dummy moves with its own velocity, which
+// sph_mdbc saved in motion[] before giving it the no-slip one.
+override SOLID_MDBC: bool = false;
 
 @group(0) @binding(0) var<storage, read_write> pos: array<vec2<f32>>;
 @group(0) @binding(1) var<storage, read_write> vel: array<vec2<f32>>;
@@ -34,6 +37,7 @@ override DAMP: bool = false;
 @group(0) @binding(16) var<storage, read_write> fs: array<atomic<u32>>;
 @group(0) @binding(17) var<storage, read_write> impulse: array<vec2<f32>>;
 @group(0) @binding(18) var<storage, read> shift: array<vec4<f32>>;
+@group(0) @binding(20) var<storage, read> motion: array<vec2<f32>>;
 
 @compute @workgroup_size(256)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
@@ -65,7 +69,11 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     if (!is_fluid(inf)) {
         rho[i] = max(r, 0.0);
         if (is_solid(i)) {
-            pos[i] = pos[i] + dt * v;
+            var w = v;
+            if (SOLID_MDBC) {
+                w = motion[i - SOLID_A];
+            }
+            pos[i] = pos[i] + dt * w;
             impulse[i - SOLID_A] += dt * a.xy;
         } else {
             vel[i] = vec2<f32>(0.0);

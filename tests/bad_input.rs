@@ -1648,7 +1648,7 @@ fn bad_mdbc() {
         let (input, _, line) = gencase_fails(test, "bad.xml", &text, &[]);
         assert_says(&line, &[&at(&input, line_of(&text, to)), says]);
     }
-    // Boundary 2 without normals; normals on a moving wall.
+    // Boundary 2 without normals.
     let bare = {
         // (The case's comment names <special><initialize> too.)
         let a = P.find("            <initialize>").unwrap();
@@ -1664,13 +1664,6 @@ fn bad_mdbc() {
             "<boundnormal_plane>",
         ],
     );
-    let moving = P.replacen(
-        "</casedef>",
-        r#"<motion><objreal ref="1"><begin mov="1" start="0" /><mvrect id="1" duration="1"><vel x="0.001" y="0" z="0" /></mvrect></objreal></motion></casedef>"#,
-        1,
-    );
-    let (_, _, line) = gencase_fails("mdbc/moving", "bad.xml", &moving, &[]);
-    assert_says(&line, &["mkbound 1 moves (<motion> or <floatings>)", "fixed walls only"]);
 }
 
 /// Floating-body input (`xml_cases/floating/FloatingBox_Def.xml` edited):

@@ -1017,16 +1017,37 @@ fn poiseuille_flow_between_mdbc_no_slip_plates_meets_morris() {
 /// excluded.
 #[test]
 fn couette_flow_under_a_plate_sliding_across_the_period_follows_the_series() {
+    let (r20, r40, slope) = couette_runs("Couette");
+    assert!(
+        r40.profile < 0.04 && r40.profile < 0.65 * r20.profile,
+        "profile: {} at L/40, {} at L/20",
+        r40.profile,
+        r20.profile
+    );
+    assert!(slope[1].abs() < 0.04, "slope at L/40 off by {}", slope[1]);
+    assert!(
+        r40.rise < 0.08 && r40.rise < r20.rise,
+        "the rise: {} at L/40, {} at L/20",
+        r40.rise,
+        r20.rise
+    );
+}
+
+/// The Couette case `xml_cases/poiseuille/{name}_Def.xml` at L/20 and L/40
+/// ([`channel`]), with the slope of its profile between the gauges at L/8
+/// and 7L/8 against U / L (relative error, L/20 then L/40); asserts the
+/// steady centre velocity within 0.5 % of U/2 at both.
+fn couette_runs(name: &str) -> (ChannelRun, ChannelRun, [f64; 2]) {
     let reference = csv(&root().join("xml_cases/poiseuille/couette_reference.csv"));
-    let case = "xml_cases/poiseuille/Couette_Def.xml";
-    let (r20, r40) = (channel(case, "Couette", &reference, 20), channel(case, "Couette", &reference, 40));
-    // dv/dz between the gauges at L/8 and 7L/8 against U / L.
+    let case = format!("xml_cases/poiseuille/{name}_Def.xml");
+    let (r20, r40) = (channel(&case, name, &reference, 20), channel(&case, name, &reference, 40));
     let (u, l) = (1e-3, 1e-3);
     let slope = |r: &ChannelRun| (r.last[13] - r.last[1]) / (0.75 * l) / (u / l) - 1.0;
+    let slopes = [slope(&r20), slope(&r40)];
     println!(
-        "Couette: slope between L/8 and 7L/8 against U / L: {:+.2} % at L/20, {:+.2} % at L/40",
-        100.0 * slope(&r20),
-        100.0 * slope(&r40)
+        "{name}: slope between L/8 and 7L/8 against U / L: {:+.2} % at L/20, {:+.2} % at L/40",
+        100.0 * slopes[0],
+        100.0 * slopes[1]
     );
     assert!(
         r20.centre.abs() < 0.005 && r40.centre.abs() < 0.005,
@@ -1034,15 +1055,36 @@ fn couette_flow_under_a_plate_sliding_across_the_period_follows_the_series() {
         r20.centre,
         r40.centre
     );
+    (r20, r40, slopes)
+}
+
+/// Couette flow between mDBC no-slip plates
+/// (`xml_cases/poiseuille/CouetteMdbc_Def.xml`: the Couette case with
+/// `Boundary 2`, `SlipMode 2` and a `<boundnormal_plane>` per plate). The
+/// sliding plate is a moving wall: its particles take the fluid's velocity
+/// at their ghost nodes mirrored through their own (2 U - v_g), and move
+/// on with their own. The DBC slip of about 0.6 dp per plate, which
+/// flattens the DBC line by 5.5 % (L/20) and 2.85 % (L/40), goes.
+/// Measured (2026-12-22): slope between L/8 and 7L/8 +1.80 % and +0.97 %;
+/// profile over [L/4, 3L/4] within 1.79 % and 0.97 %; centre -0.01 %;
+/// the rise at t = 0.1-0.5 s within 1.49 % and 0.14 % (DBC: 10.8 % and
+/// 6.3 %). Asserted: the centre within 0.5 %, the slope within 2.5 % at
+/// L/20 and 1.5 % at L/40 and falling with dp, the profile within 1.5 %
+/// at L/40, the rise within 2 % at L/40 and closer than at L/20.
+#[test]
+fn couette_flow_between_mdbc_no_slip_plates_follows_the_series() {
+    let (r20, r40, slope) = couette_runs("CouetteMdbc");
+    assert!(slope[0].abs() < 0.025, "slope at L/20 off by {}", slope[0]);
+    assert!(slope[1].abs() < 0.015, "slope at L/40 off by {}", slope[1]);
     assert!(
-        r40.profile < 0.04 && r40.profile < 0.65 * r20.profile,
-        "profile: {} at L/40, {} at L/20",
-        r40.profile,
-        r20.profile
+        slope[1].abs() < 0.7 * slope[0].abs(),
+        "the slope's error falls with dp: {} then {}",
+        slope[0],
+        slope[1]
     );
-    assert!(slope(&r40).abs() < 0.04, "slope at L/40 off by {}", slope(&r40));
+    assert!(r40.profile < 0.015, "L/40: profile off by {}", r40.profile);
     assert!(
-        r40.rise < 0.08 && r40.rise < r20.rise,
+        r40.rise < 0.02 && r40.rise < r20.rise,
         "the rise: {} at L/40, {} at L/20",
         r40.rise,
         r20.rise
@@ -1155,12 +1197,33 @@ fn floating_body_and_fluid_conserve_momentum() {
 /// stays within 6 degrees (a torque of the wrong sign capsizes it).
 #[test]
 fn floating_box_settles_at_the_archimedes_draft() {
-    let d = pipeline(
-        "xml_cases/floating/FloatingBox_Def.xml",
-        "floating_box",
-        &[("tmax", "1"), ("tout", "0.25"), ("wy", "0.5")],
-        &["--threads", "2"],
-    );
+    floating_box_settles("xml_cases/floating/FloatingBox_Def.xml", "floating_box", 1.6);
+}
+
+/// Archimedes with mDBC walls (`xml_cases/floating/FloatingBoxMdbc_Def.xml`:
+/// the box of `floating_box_settles_at_the_archimedes_draft` with
+/// `Boundary 2`, `SlipMode 1`, a `<boundnormal_plane>` per face of the
+/// tank and of the box). The box's ghost nodes move and turn with it; the
+/// pressure acts on its faces, not a DBC gap beyond them, so that it
+/// floats nearer Archimedes' draft. The same run as the DBC test (released
+/// 2 cm high, turning at 0.5 rad/s, dp = 0.01 m, 1 s): measured
+/// (2026-12-22) its centre +0.60 dp above z = 0.30 m over 0.5-1 s (DBC:
+/// +1.36 dp; over 1-2 s of a 2 s run +0.41 dp against +1.31), the fluid's
+/// force -0.5 % off its weight, the largest angle 1.96 degrees, then back
+/// to 0.02 degrees. Asserted: the centre within 0 .. 0.8 dp above, the
+/// force within 2 %, the rocking about upright as in the DBC test.
+#[test]
+fn floating_box_with_mdbc_walls_floats_at_the_archimedes_draft() {
+    floating_box_settles("xml_cases/floating/FloatingBoxMdbc_Def.xml", "floating_box_mdbc", 0.8);
+}
+
+/// The box of `case` released 2 cm high and turning at 0.5 rad/s, dp =
+/// 0.01 m, 1 s, on 2 threads: over 0.5-1 s the fluid's force carries its
+/// weight within 2 % and its centre lies 0 .. `most_above` dp above
+/// Archimedes' z = 0.30 m, in place; it rocks about upright (from its
+/// largest angle, 0.5-6 degrees, back within a quarter of it).
+fn floating_box_settles(case: &str, label: &str, most_above: f64) {
+    let d = pipeline(case, label, &[("tmax", "1"), ("tout", "0.25"), ("wy", "0.5")], &["--threads", "2"]);
     let rows = csv(&d.join("Floating.csv"));
     // The largest angle, and the smallest after it: back near upright.
     let (k_max, turned) = rows
@@ -1176,22 +1239,109 @@ fn floating_box_settles_at_the_archimedes_draft() {
     let weight = 500.0 * 0.2 * 0.1 * 9.81;
     let above = (cz - 0.30) / 0.01;
     println!(
-        "floating box: over 0.5-1 s ({} rows) centre ({cx:.5}, {cz:.5}) m ({above:+.2} dp above Archimedes' 0.30 m), fluid force fz {fz:.3} N/m against its weight {weight:.3} ({:+.2} %)",
+        "{label}: over 0.5-1 s ({} rows) centre ({cx:.5}, {cz:.5}) m ({above:+.2} dp above Archimedes' 0.30 m), fluid force fz {fz:.3} N/m against its weight {weight:.3} ({:+.2} %); largest angle {turned:.3} deg at t = {:.3} s, then back to {back:.3} deg",
         settled.len(),
-        100.0 * (fz / weight - 1.0)
+        100.0 * (fz / weight - 1.0),
+        rows[k_max][0]
     );
     assert!(n >= 40.0, "Floating.csv rows every 0.01 s");
     assert!((fz / weight - 1.0).abs() < 0.02, "force {fz} against the weight {weight}");
-    assert!(above > 0.0 && above < 1.6, "the centre {cz} m");
-    println!(
-        "floating box: largest angle {turned:.3} deg at t = {:.3} s, then back to {back:.3} deg",
-        rows[k_max][0]
-    );
+    assert!(above > 0.0 && above < most_above, "the centre {cz} m");
     assert!((cx - 0.4).abs() < 0.01, "in place: x {cx}");
     assert!(
         turned > 0.5 && turned < 6.0 && back < 0.25 * turned,
         "it rocks about upright: largest angle {turned} deg, then {back} deg"
     );
+}
+
+/// Point positions and one vector field of a fluid snapshot
+/// (`vtk/PartFluid_NNNN.vtu`), with the particles' Mk.
+fn snapshot_vectors(path: &std::path::Path, field: &str) -> (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<i32>) {
+    use vtkio::model::{Attribute, DataSet};
+    let v = vtkio::Vtk::import(path).unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
+    let DataSet::UnstructuredGrid { pieces, .. } = v.data else {
+        panic!("{}: not an unstructured grid", path.display())
+    };
+    let d = pieces.into_iter().next().unwrap().into_loaded_piece_data(None).unwrap();
+    let xz = |a: Vec<f64>| a.chunks(3).map(|c| [c[0], c[2]]).collect::<Vec<_>>();
+    let pts = xz(d.points.cast_into::<f64>().unwrap());
+    let (mut vecs, mut mk) = (None, None);
+    for a in d.data.point {
+        if let Attribute::DataArray(a) = a {
+            if a.name == field {
+                vecs = Some(xz(a.data.cast_into::<f64>().unwrap()));
+            } else if a.name == "Mk" {
+                mk = Some(a.data.cast_into::<i32>().unwrap());
+            }
+        }
+    }
+    (pts, vecs.unwrap_or_else(|| panic!("{}: no {field}", path.display())), mk.unwrap())
+}
+
+/// mDBC walls that turn (`xml_cases/hydrostatic_tank/TurningBoxMdbc_Def.xml`):
+/// a submerged box 0.1 m square (a moving wall) waits 0.3 s, turns a
+/// quarter turn about its centre in 0.5 s and waits; dp = 0.01 m, 1.2 s.
+/// Its ghost nodes turn with it: in the last snapshot (`Ghost`) each box
+/// particle with one has its boundary, half-way to the ghost node, on the
+/// turned box's faces (within 1e-6 m; with unturned ghost vectors most
+/// would lie inside the box) and its ghost node outside. The fluid's
+/// pressure force on the box stays Archimedes' 98.1 N/m: measured
+/// (2026-12-22) +0.04 % before, +0.31 % during and +0.02 % after the turn
+/// (means over 0.2-0.3, 0.3-0.8 and 0.9-1.2 s; DBC walls: +0.11, +0.62,
+/// +0.26 %), asserted within 1 %.
+#[test]
+fn turning_box_between_mdbc_walls_keeps_archimedes_buoyancy() {
+    let d = pipeline(
+        "xml_cases/hydrostatic_tank/TurningBoxMdbc_Def.xml",
+        "turning_box_mdbc",
+        &[("tout", "0.4")],
+        &["--threads", "2"],
+    );
+    let g = csv(&d.join("Gauges.csv"));
+    let mean = |a: f64, b: f64| {
+        let w: Vec<&Vec<f64>> = g.iter().filter(|r| r[0] >= a && r[0] <= b).collect();
+        let n = w.len() as f64;
+        (w.iter().map(|r| r[1]).sum::<f64>() / n, w.iter().map(|r| r[2]).sum::<f64>() / n)
+    };
+    let buoyancy = 1000.0 * 9.81 * 0.1 * 0.1;
+    for (a, b, when) in [(0.2, 0.3, "before"), (0.3, 0.8, "during"), (0.9, 1.2, "after")] {
+        let (fx, fz) = mean(a, b);
+        println!(
+            "turning box, {when} the turn ({a}-{b} s): force ({fx:.3}, {fz:.3}) N/m against ({:.3}, {buoyancy:.3}) ({:+.2} %)",
+            0.0,
+            100.0 * (fz / buoyancy - 1.0)
+        );
+        assert!((fz / buoyancy - 1.0).abs() < 0.01, "{when}: fz {fz}");
+        assert!(fx.abs() < 0.01 * buoyancy, "{when}: fx {fx}");
+    }
+    let last = std::fs::read_dir(d.join("vtk"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.to_string_lossy().contains("PartFluid_"))
+        .max()
+        .unwrap();
+    let (pos, ghost, mk) = snapshot_vectors(&last, "Ghost");
+    let (c, half) = ([0.3, 0.2], 0.05);
+    let (mut with, mut worst) = (0, 0.0f64);
+    for ((p, g), m) in pos.iter().zip(&ghost).zip(&mk) {
+        if *m != 1 || *g == [0.0; 2] {
+            continue;
+        }
+        with += 1;
+        let face = [p[0] + 0.5 * g[0] - c[0], p[1] + 0.5 * g[1] - c[1]];
+        let node = [p[0] + g[0] - c[0], p[1] + g[1] - c[1]];
+        worst = worst.max((face[0].abs().max(face[1].abs()) - half).abs());
+        assert!(
+            node[0].abs().max(node[1].abs()) > half,
+            "a ghost node inside the box: particle {p:?}, ghost {g:?}"
+        );
+    }
+    println!(
+        "turning box at the end ({}): {with} box particles with a ghost node, their boundary on the turned faces within {worst:.1e} m",
+        last.display()
+    );
+    assert!(with >= 60, "box particles with a ghost node: {with}");
+    assert!(worst < 1e-6, "the boundary off the turned faces by {worst:e} m");
 }
 
 /// The box of `FloatingBox_Def.xml` lifted above the water and thrown at

@@ -118,7 +118,9 @@ fn case_d_fracture_matches_the_cpu() {
 /// `xml_cases/poiseuille` (periodic along x) for 0.2 s, the same between
 /// mDBC no-slip plates (`PoiseuilleMdbc_Def.xml`), and its Couette
 /// flow (the upper plate sliding across the period's end, a moving wall
-/// set by the host every step) for 0.1 s. The same steps; the velocity
+/// set by the host every step) for 0.1 s, with DBC plates and with mDBC
+/// no-slip ones (`CouetteMdbc_Def.xml`: the sliding plate's particles take
+/// 2 U - v_g and move on with U, `binding::MOTION`). The same steps; the velocity
 /// gauges across the channel, and the one on the period's end, agree
 /// within 1e-5 of the Poiseuille centre's velocity (measured 2.6e-7) and
 /// within 1e-4 of the Couette plate's speed (measured 1.2e-5: the plate's
@@ -134,6 +136,7 @@ fn periodic_channels_on_the_gpu_match_the_cpu() {
         ("Poiseuille", "0.2", false, 1e-5),
         ("PoiseuilleMdbc", "0.2", false, 1e-5),
         ("Couette", "0.1", true, 1e-4),
+        ("CouetteMdbc", "0.1", true, 1e-4),
     ] {
         let vars = [("dp0", "5e-5"), ("tmax", tmax), ("tout", "0.05")];
         let case = format!("xml_cases/poiseuille/{name}_Def.xml");
@@ -313,6 +316,54 @@ fn coupled_verlet_plate_on_the_gpu_matches_the_cpu() {
     assert!((sc - sg).abs() <= 1, "fluid steps {sc} vs {sg}");
     assert!(last.0 .1 < -1e-4, "the plate deflects: {}", last.0 .1);
     assert!(worst < 1e-4, "GPU deflection {worst:.2e} off the CPU's");
+}
+
+/// mDBC walls that move and turn, on the GPU against the CPU: the box of
+/// `xml_cases/hydrostatic_tank/TurningBoxMdbc_Def.xml` between no-slip
+/// walls at dp = 0.02 m waits 0.05 s and turns 45 degrees by 0.3 s, its
+/// ghost-node vectors turned by the host at every step
+/// (`GpuFluid::set_solid_normals`), its particles taking 2 v_wall - v_g
+/// and moving on with v_wall (`binding::MOTION`). The same steps; at every
+/// gauge row the fluid's force on the box within 1e-3 of its buoyancy
+/// (98.1 N/m), the pressure below it within 1e-4 of its value, and the
+/// velocity 0.02 m off its right face (where the no-slip ghost nodes read
+/// the stirred fluid) within 1e-3 of the box's corner speed.
+#[test]
+fn turning_mdbc_box_on_the_gpu_matches_the_cpu() {
+    if skip() {
+        return;
+    }
+    let vars = [("dp", "0.02"), ("t0", "0.05"), ("tmax", "0.3"), ("tout", "0.1"), ("slip", "2")];
+    let case = "xml_cases/hydrostatic_tank/TurningBoxMdbc_Def.xml";
+    let cpu = pipeline(case, "turning_box_gpu_case_cpu", &vars, &["--backend", "cpu"]);
+    let gpu = pipeline(case, "turning_box_gpu_case_gpu", &vars, &["--backend", "gpu"]);
+    assert!(summary_value(&gpu, "backend").starts_with("gpu f32 fluid"));
+    let (sc, sg): (i64, i64) = (
+        summary_value(&cpu, "steps").parse().unwrap(),
+        summary_value(&gpu, "steps").parse().unwrap(),
+    );
+    let (gc, gg) = (csv(&cpu.join("Gauges.csv")), csv(&gpu.join("Gauges.csv")));
+    assert_eq!(gc.len(), gg.len(), "gauge rows");
+    // Columns: time, Box fx, Box fz, p_below, v_right vx, vz.
+    let corner = std::f64::consts::PI * 0.05 * 2f64.sqrt();
+    let (mut force, mut press, mut vel, mut vmax) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for (a, b) in gc.iter().zip(&gg) {
+        force = force.max((a[1] - b[1]).hypot(a[2] - b[2]) / 98.1);
+        press = press.max((a[3] - b[3]).abs() / a[3].abs());
+        vel = vel.max((a[4] - b[4]).hypot(a[5] - b[5]) / corner);
+        vmax = vmax.max(a[4].hypot(a[5]));
+    }
+    let last = gc.last().unwrap();
+    println!(
+        "turning mDBC box, no-slip, dp 0.02 m, 0.3 s: {sc} CPU steps, {sg} GPU steps; force on the box within {force:.2e} of 98.1 N/m, pressure below it within {press:.2e}, velocity off its face (up to {vmax:.4} m/s) within {vel:.2e} of the corner speed {corner:.4} m/s; CPU force at the end ({:.3}, {:.3}) N/m",
+        last[1], last[2]
+    );
+    assert!((sc - sg).abs() <= 1, "steps {sc} vs {sg}");
+    assert!(last[2] > 80.0, "the water buoys the box up: {}", last[2]);
+    assert!(vmax > 0.01, "the box stirs the water: {vmax} m/s");
+    assert!(force < 1e-3, "force on the box differs by {force:e}");
+    assert!(press < 1e-4, "pressure below the box differs by {press:e}");
+    assert!(vel < 1e-3, "velocity off the box differs by {vel:e}");
 }
 
 /// Floating bodies on the GPU (f32; the host moves the bodies from the

@@ -389,6 +389,37 @@ fn restart_continues_an_mdbc_run_bit_for_bit() {
     );
 }
 
+/// mDBC walls that move and turn continue bit for bit: their ghost-node
+/// vectors are turned again from the case's at every step, and their
+/// own velocities come from the motion or the body, not from the
+/// checkpoint's no-slip ones (the Couette plate sliding between mDBC
+/// no-slip plates; the box turning between mDBC walls, its snapshots'
+/// `Ghost` included; the floating box with mDBC walls, rocking).
+#[test]
+fn restart_continues_a_moving_mdbc_run_bit_for_bit() {
+    cpu_continues_bit_for_bit(
+        "xml_cases/poiseuille/CouetteMdbc_Def.xml",
+        "restart_mdbc_couette",
+        &[("dp0", "5e-5")],
+        "0.05",
+        "0.1",
+    );
+    cpu_continues_bit_for_bit(
+        "xml_cases/hydrostatic_tank/TurningBoxMdbc_Def.xml",
+        "restart_mdbc_turning_box",
+        &[("dp", "0.02"), ("t0", "0.02"), ("tout", "0.02")],
+        "0.04",
+        "0.08",
+    );
+    cpu_continues_bit_for_bit(
+        "xml_cases/floating/FloatingBoxMdbc_Def.xml",
+        "restart_mdbc_floating",
+        &[("dp", "0.02"), ("wy", "0.5"), ("tout", "0.02")],
+        "0.04",
+        "0.08",
+    );
+}
+
 /// A run with a floating body continues bit for bit: the checkpoint holds
 /// each body's centre, velocity, angle, angular velocity and last force
 /// (restart file version 4), and Floating.csv is cut back to it

@@ -173,9 +173,13 @@ pub struct CpuFluid {
     cells: Cells,
     /// The solid dummies are particles solid_range.0..solid_range.1.
     solid_range: (usize, usize),
-    /// mDBC: x_g - x_b of each particle (zero for all but the fixed walls
-    /// with a normal; empty without mDBC normals).
+    /// mDBC: x_g - x_b of each particle (zero for all but the walls with a
+    /// normal; empty without mDBC normals).
     normals: Vec<[f64; 2]>,
+    /// mDBC on moving walls (some solid dummy has a normal): each solid
+    /// dummy's own velocity, saved by the correction before it gives the
+    /// dummy its no-slip velocity; the step moves the dummies with it.
+    motion: Option<Vec<[f64; 2]>>,
 }
 
 /// Cell-linked list over the domain, cells of size 2h (along a periodic
@@ -483,27 +487,44 @@ impl CpuFluid {
             kind,
             cells,
             normals: Vec::new(),
+            motion: None,
         }
     }
 
     /// mDBC: the vector from each particle to its ghost node, x_g - x_b
-    /// (twice the vector to the boundary; zero: a DBC particle). Only fixed
-    /// walls ([`FluidKind::Bound`]) may have one; used with
+    /// (twice the vector to the boundary; zero: a DBC particle). Fixed walls
+    /// ([`FluidKind::Bound`]) and moving walls or floating bodies (solid
+    /// dummies, [`FluidKind::Solid`]) may have one; a moving wall's turns
+    /// with it ([`Self::set_solid_normals`]). Used with
     /// [`FluidSettings::mdbc`].
     ///
     /// # Panics
-    /// When there is not one entry per particle, or a particle other than a
-    /// fixed wall has a non-zero normal.
+    /// When there is not one entry per particle, or a fluid particle has a
+    /// non-zero normal.
     pub fn set_normals(&mut self, normals: Vec<[f64; 2]>) {
         assert_eq!(normals.len(), self.len(), "one normal per particle");
         assert!(
             normals
                 .iter()
                 .zip(&self.kind)
-                .all(|(n, k)| *n == [0.0; 2] || *k == FluidKind::Bound),
-            "only fixed walls take mDBC normals"
+                .all(|(n, k)| *n == [0.0; 2] || *k != FluidKind::Fluid),
+            "only walls take mDBC normals"
         );
+        let (a, b) = self.solid_range;
+        self.motion = normals[a..b].iter().any(|n| *n != [0.0; 2]).then(|| self.vel[a..b].to_vec());
         self.normals = normals;
+    }
+
+    /// mDBC on moving walls: the ghost-node vectors of the solid dummies now
+    /// (one per dummy, in order; as the walls have turned since
+    /// [`Self::set_normals`]).
+    ///
+    /// # Panics
+    /// Without normals on some solid dummy, or not one entry per dummy.
+    pub fn set_solid_normals(&mut self, normals: &[[f64; 2]]) {
+        let (a, b) = self.solid_range;
+        assert!(self.motion.is_some(), "set_solid_normals without mDBC normals on the moving walls");
+        self.normals[a..b].copy_from_slice(normals);
     }
 
     /// The mDBC ghost-node vectors (empty without them).
@@ -518,6 +539,12 @@ impl CpuFluid {
         let Some(m) = self.set.mdbc else { return };
         if self.normals.is_empty() {
             return;
+        }
+        // Moving walls: their own velocity, kept for the step that moves
+        // them (no-slip gives them another).
+        let (a, b) = self.solid_range;
+        if let Some(mv) = &mut self.motion {
+            mv.copy_from_slice(&self.vel[a..b]);
         }
         let this = &*self;
         let k = &this.set.sph.kernel;
@@ -558,8 +585,9 @@ impl CpuFluid {
                 } else {
                     this.cells.for_in_support::<false>(&this.pos, g, |j| add(j, g));
                 }
-                // Fixed walls: v_wall = 0.
-                s.finish(&m, n, rho0, [0.0; 2])
+                // Fixed walls: v_wall = 0; moving ones their own.
+                let wall = if this.kind[i] == FluidKind::Solid { this.vel[i] } else { [0.0; 2] };
+                s.finish(&m, n, rho0, wall)
             })
             .collect();
         for (i, o) in out.into_iter().enumerate() {
@@ -1049,6 +1077,16 @@ impl CpuFluid {
         self.vel[a..b].copy_from_slice(vel);
     }
 
+    /// The velocity that moves solid dummy `i` over the step: its own,
+    /// saved by the mDBC correction where that gave it a no-slip velocity
+    /// `v` for the fluid's viscous terms ([`Self::set_normals`]), else `v`.
+    fn own_velocity(&self, i: usize, v: [f64; 2]) -> [f64; 2] {
+        match &self.motion {
+            Some(m) => m[i - self.solid_range.0],
+            None => v,
+        }
+    }
+
     /// The impulse of the fluid on each solid dummy since the last call
     /// \[N s per metre of thickness\], in the order of the solid; resets it.
     pub fn take_impulse(&mut self) -> Vec<[f64; 2]> {
@@ -1170,8 +1208,8 @@ impl CpuFluid {
                     self.rho[i] = rnew;
                 }
                 FluidKind::Solid => {
-                    let p = self.pos[i];
-                    self.pos[i] = [p[0] + dt * v[0], p[1] + dt * v[1]];
+                    let (p, w) = (self.pos[i], self.own_velocity(i, v));
+                    self.pos[i] = [p[0] + dt * w[0], p[1] + dt * w[1]];
                     self.rho[i] = rnew.max(rho_floor);
                 }
                 FluidKind::Bound => {
@@ -1212,7 +1250,8 @@ impl CpuFluid {
                     self.pos[i] = [r0[i][0] + 0.5 * dt * v0[i][0], r0[i][1] + 0.5 * dt * v0[i][1]];
                 }
                 FluidKind::Solid => {
-                    self.pos[i] = [r0[i][0] + 0.5 * dt * v0[i][0], r0[i][1] + 0.5 * dt * v0[i][1]];
+                    let w = self.own_velocity(i, v0[i]);
+                    self.pos[i] = [r0[i][0] + 0.5 * dt * w[0], r0[i][1] + 0.5 * dt * w[1]];
                     self.rho[i] = self.rho[i].max(rho_floor);
                 }
                 FluidKind::Bound => self.rho[i] = self.rho[i].max(rho_floor),
@@ -1239,7 +1278,8 @@ impl CpuFluid {
                     self.vel[i] = self.set.damping.apply(self.pos[i], v, dt);
                 }
                 FluidKind::Solid => {
-                    self.pos[i] = [r0[i][0] + dt * v0[i][0], r0[i][1] + dt * v0[i][1]];
+                    let w = self.own_velocity(i, v0[i]);
+                    self.pos[i] = [r0[i][0] + dt * w[0], r0[i][1] + dt * w[1]];
                     self.rho[i] = self.rho[i].max(rho_floor);
                 }
                 FluidKind::Bound => {

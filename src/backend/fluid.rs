@@ -224,6 +224,9 @@ pub trait CoupledFluid: FluidBackend {
     /// Moves the solid dummies to the solid's positions and velocities (one
     /// entry per solid particle, in order).
     fn set_solid_motion(&mut self, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> Result<(), String>;
+    /// mDBC on moving walls: the solid dummies' ghost-node vectors now (one
+    /// per dummy, in order; `CpuFluid::set_solid_normals`).
+    fn set_solid_normals(&mut self, normals: &[[f64; 2]]) -> Result<(), String>;
     /// One step of the integrator whose dt is `choose(variable dt)` (at
     /// most the variable dt); returns the step used. `Err` when dt collapses.
     fn step_with(&mut self, choose: &mut dyn FnMut(f64) -> f64) -> Result<f64, String>;
@@ -261,6 +264,10 @@ impl CoupledFluid for CpuFluid {
         CpuFluid::set_solid_motion(self, pos, vel);
         Ok(())
     }
+    fn set_solid_normals(&mut self, normals: &[[f64; 2]]) -> Result<(), String> {
+        CpuFluid::set_solid_normals(self, normals);
+        Ok(())
+    }
     fn step_with(&mut self, choose: &mut dyn FnMut(f64) -> f64) -> Result<f64, String> {
         CpuFluid::step_with(self, choose)
     }
@@ -278,6 +285,9 @@ impl CoupledFluid for CpuFluid {
 impl CoupledFluid for GpuFluid {
     fn set_solid_motion(&mut self, pos: &[[f64; 2]], vel: &[[f64; 2]]) -> Result<(), String> {
         GpuFluid::set_solid_motion(self, pos, vel)
+    }
+    fn set_solid_normals(&mut self, normals: &[[f64; 2]]) -> Result<(), String> {
+        GpuFluid::set_solid_normals(self, normals)
     }
     fn step_with(&mut self, choose: &mut dyn FnMut(f64) -> f64) -> Result<f64, String> {
         GpuFluid::step_with(self, choose)

@@ -1152,21 +1152,8 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             }
             None => 0.0,
         };
-        // mDBC normals: on fixed walls, and asked for by Boundary 2.
-        for op in &normal_ops {
-            if let Some(m) = op
-                .mk
-                .iter()
-                .find(|m| motion.iter().any(|o| o.mk == **m) || floatings.iter().any(|b| b.mk == **m))
-            {
-                let e = initialize_el.expect("ops come from <initialize>");
-                let el = e.children.iter().find(|c| c.line == op.line).unwrap_or(e);
-                return Err(cx.err(
-                    el,
-                    format!("mkbound {m} moves (<motion> or <floatings>): mDBC normals are offered on fixed walls only (a moving wall stays DBC)"),
-                ));
-            }
-        }
+        // mDBC normals: on fixed walls, moving walls and floating bodies
+        // (they turn with them), and asked for by Boundary 2.
         match (options.mdbc.is_some(), normal_ops.is_empty()) {
             (true, true) => {
                 let (el, _) = map["Boundary"];

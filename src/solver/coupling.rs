@@ -139,8 +139,13 @@ impl<F: CoupledFluid> Coupling<F> {
             writeln!(fsi_csv, "{head}").map_err(err)?;
         }
         let [next_sync, syncs, max_substeps] = state.map(|s| s.0.coupling).unwrap_or([0; 3]);
+        let mut outputs = FluidOutputs::new(case, f, all, out, state)?;
+        if f.options.mdbc.is_some() {
+            // The fixed walls' ghost nodes (`Ghost` in the snapshots).
+            outputs.set_ghosts(super::fluid_run::ghost_vectors(f, all, r.h, case.dp));
+        }
         Ok(Self {
-            outputs: FluidOutputs::new(case, f, all, out, state)?,
+            outputs,
             steps0: fluid.steps(),
             fluid,
             resolved: r,

@@ -175,6 +175,13 @@ impl FloatingBodies {
         self.parts[k].0
     }
 
+    /// The vector `v` of floating particle `k` at the start (an mDBC
+    /// ghost-node vector), turned as its body has turned since.
+    pub fn turn(&self, k: usize, v: [f64; 2]) -> [f64; 2] {
+        let (s, c) = self.bodies[self.parts[k].0].angle.sin_cos();
+        [c * v[0] + s * v[1], -s * v[0] + c * v[1]]
+    }
+
     /// Positions and velocities of the floating particles now.
     pub fn poses(&self) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
         self.parts

@@ -243,6 +243,10 @@ pub struct FluidOutputs {
     force_walls: Vec<Vec<usize>>,
     /// Mk of every fluid-side particle (fluid, walls, solid).
     mk: Vec<u32>,
+    /// mDBC: each particle's vector to its ghost node now (moving walls'
+    /// turned with them), written as `Ghost` in the snapshots; empty
+    /// without mDBC.
+    ghosts: Vec<[f64; 2]>,
     /// The solid dummies are moving walls (a fluid-only run), written with
     /// the walls in the fluid's snapshots.
     dummies_are_walls: bool,
@@ -323,6 +327,7 @@ impl FluidOutputs {
         };
         let mk = all.fluid.mk.iter().chain(&all.walls.mk).chain(&all.solid.mk).copied().collect();
         Ok(Self {
+            ghosts: Vec::new(),
             out: out.to_path_buf(),
             run_csv,
             gauges: f.gauges.clone(),
@@ -460,8 +465,21 @@ impl FluidOutputs {
         Ok(())
     }
 
+    /// mDBC: every particle's vector to its ghost node at the start
+    /// (`Ghost` in the snapshots).
+    pub fn set_ghosts(&mut self, ghosts: Vec<[f64; 2]>) {
+        self.ghosts = ghosts;
+    }
+
+    /// mDBC on moving walls: the ghost-node vectors of the particles
+    /// `first..` now (turned with their walls or bodies).
+    pub fn set_moving_ghosts(&mut self, first: usize, ghosts: &[[f64; 2]]) {
+        self.ghosts[first..first + ghosts.len()].copy_from_slice(ghosts);
+    }
+
     /// Writes a snapshot of the fluid and the wall particles and a row of
-    /// `RunFluid.csv`.
+    /// `RunFluid.csv` (with mDBC, each particle's vector to its ghost node,
+    /// `Ghost`).
     /// `progress` ends its log line (see [`super::outputs::Progress`]).
     pub fn snapshot(&mut self, fl: &CpuFluid, wall_time: f64, progress: &str) -> Result<(), String> {
         let err = |e: std::io::Error| format!("{}: {e}", self.out.display());
@@ -485,7 +503,15 @@ impl FluidOutputs {
                     "Type".into(),
                     idx.iter().map(|&i| if fl.kind[i] == FluidKind::Fluid { 0 } else { 1 }).collect(),
                 ),
-            ],
+            ]
+            .into_iter()
+            .chain((!self.ghosts.is_empty()).then(|| {
+                Field::Vector(
+                    "Ghost".into(),
+                    idx.iter().map(|&i| [self.ghosts[i][0], 0.0, self.ghosts[i][1]]).collect(),
+                )
+            }))
+            .collect(),
         )?;
         self.pvd.push((fl.time, name));
         write_pvd(&self.out.join("PartFluid.pvd"), &self.pvd).map_err(err)?;
@@ -692,6 +718,20 @@ pub fn run_fluid(
     }
     log_fluid(case, f, all, &r);
     let mut moving = MovingWalls::new(f, all, r.periodic);
+    // mDBC on moving walls and floating bodies: the ghost-node vectors of
+    // the moving range at the start, turned with them at every step.
+    let moving_normals: Option<Vec<[f64; 2]>> = f.options.mdbc.and_then(|_| {
+        let g = ghost_vectors(f, all, r.h, case.dp);
+        let n0: Vec<[f64; 2]> = all
+            .walls
+            .mk
+            .iter()
+            .enumerate()
+            .filter(|(_, mk)| f.moves(**mk))
+            .map(|(j, _)| g[nf + j])
+            .collect();
+        n0.iter().any(|n| *n != [0.0; 2]).then_some(n0)
+    });
     let mut floating = super::floating::FloatingBodies::new(&f.floatings, all, case.dp, f.ft_pause, |mk| !f.moves(mk))?;
     // Which particle of the moving range floats (the rest follow <motion>).
     let floats: Vec<bool> = all
@@ -740,6 +780,11 @@ pub fn run_fluid(
     }
     log::info!("stages: {}; backend: {describe}", crate::stages::StagePlan::for_case(case));
     let mut outputs = FluidOutputs::new(case, f, all, out, resume_fluid)?;
+    if f.options.mdbc.is_some() {
+        outputs.set_ghosts(ghost_vectors(f, all, r.h, case.dp));
+    }
+    // The moving range (moving walls, floating bodies) follows the fixed walls.
+    let first_moving = nf + all.walls.mk.iter().filter(|&&mk| !f.moves(mk)).count();
     let start = Instant::now();
     let cpu0 = process_cpu_seconds();
     let mut next_out = resume_fluid.map(|r| r.0.next_out).unwrap_or(0.0);
@@ -777,6 +822,13 @@ pub fn run_fluid(
                 }
             }
             if output_due {
+                if let Some(n0) = &moving_normals {
+                    // The ghost nodes of the moving walls at the snapshot's time.
+                    if let Some(m) = &mut moving {
+                        m.at(time);
+                    }
+                    outputs.set_moving_ghosts(first_moving, &turned_ghosts(n0, &floats, moving.as_ref(), floating.as_ref()));
+                }
                 outputs.snapshot(&view, wall0 + start.elapsed().as_secs_f64(), &progress.line(time))?;
                 while next_out <= time + eps {
                     next_out += case.exec.time_out;
@@ -855,6 +907,9 @@ pub fn run_fluid(
                     v.push(u);
                 }
                 b.set_solid_motion(&p, &v)?;
+                if let Some(n0) = &moving_normals {
+                    b.set_solid_normals(&turned_ghosts(n0, &floats, moving.as_ref(), floating.as_ref()))?;
+                }
                 let dt = b.step_with(&mut |dt| dt)?;
                 if let Some(fb) = &mut floating {
                     let imp = b.take_impulse()?;
@@ -975,6 +1030,8 @@ pub struct MovingWalls {
     /// leaves the period comes back at its other end (the plate of a
     /// Couette flow sliding along a periodic channel).
     periodic: Periodic,
+    /// Each object's rotation (initial -> now) at the last [`Self::at`].
+    turns: Vec<[[f64; 2]; 2]>,
 }
 
 impl MovingWalls {
@@ -997,6 +1054,7 @@ impl MovingWalls {
             cursors: f.motion.iter().map(|o| o.cursor()).collect(),
             parts,
             periodic,
+            turns: vec![[[1.0, 0.0], [0.0, 1.0]]; f.motion.len()],
         })
     }
 
@@ -1020,6 +1078,7 @@ impl MovingWalls {
             .zip(self.cursors.iter_mut())
             .map(|(o, c)| o.pose_from(c, t))
             .collect();
+        self.turns = poses.iter().map(|p: &crate::case::motion::Pose| p.map.a).collect();
         let periodic = self.periodic;
         self.parts
             .iter()
@@ -1028,6 +1087,14 @@ impl MovingWalls {
                 (if periodic.any() { periodic.wrap(p) } else { p }, v)
             })
             .unzip()
+    }
+
+    /// The vector `v` of moving particle `k` at its start (an mDBC
+    /// ghost-node vector), turned as its object has turned at the last
+    /// [`Self::at`].
+    pub fn turn(&self, k: usize, v: [f64; 2]) -> [f64; 2] {
+        let a = self.turns[self.parts[k].0];
+        [a[0][0] * v[0] + a[0][1] * v[1], a[1][0] * v[0] + a[1][1] * v[1]]
     }
 
     /// `Err` naming the group, the time and the place when a moving
@@ -1062,6 +1129,34 @@ impl MovingWalls {
         }
         Ok(fastest)
     }
+}
+
+/// mDBC on moving walls and floating bodies: the ghost-node vectors `n0`
+/// of the moving range at the start, turned as each particle's object
+/// (`floats[k]` false: [`MovingWalls`], at its last [`MovingWalls::at`]) or
+/// body (true: [`super::floating::FloatingBodies`], now) has turned.
+fn turned_ghosts(
+    n0: &[[f64; 2]],
+    floats: &[bool],
+    moving: Option<&MovingWalls>,
+    floating: Option<&super::floating::FloatingBodies>,
+) -> Vec<[f64; 2]> {
+    let (mut km, mut kf) = (0, 0);
+    floats
+        .iter()
+        .zip(n0)
+        .map(|(&fk, &n)| match (fk, moving, floating) {
+            (true, _, Some(fb)) => {
+                kf += 1;
+                fb.turn(kf - 1, n)
+            }
+            (false, Some(m), _) => {
+                km += 1;
+                m.turn(km - 1, n)
+            }
+            _ => unreachable!("a moving particle follows its motion or its body"),
+        })
+        .collect()
 }
 
 /// Logs the fluid's resolved constants.

@@ -110,6 +110,9 @@ pub struct GpuFluid {
     primed: bool,
     /// mDBC: [`GpuFluid::set_normals`] gave some wall a ghost node.
     normals: bool,
+    /// mDBC in a case with solid dummies (moving walls, floating bodies):
+    /// the kernels keep the dummies' own velocities (binding::MOTION).
+    solid_mdbc: bool,
 }
 
 /// Word of the device's fluid state that counts the steps (FS_STEPS of sph_common.wgsl).
@@ -171,6 +174,9 @@ impl GpuFluid {
             return Err("GpuFluid: the solid dummies must be contiguous".into());
         }
         let solid_range = (first, first + count);
+        // mDBC with moving walls or floating bodies: the dummies' own
+        // velocities are kept apart from the no-slip ones (binding::MOTION).
+        let solid_mdbc = set.mdbc.is_some() && count > 0;
         let sps = matches!(c.viscosity, Viscosity::LaminarSps(_));
         let e = &c.eos;
         let (visc, visco) = match c.viscosity {
@@ -257,6 +263,14 @@ impl GpuFluid {
             ("impulse", 8 * (solid_range.1 - solid_range.0) as u64),
             ("shift", if set.shifting.is_some() { 16 * n64 } else { 16 }),
             ("normal", if set.mdbc.is_some() { 8 * n64 } else { 16 }),
+            (
+                "motion",
+                if solid_mdbc {
+                    8 * (solid_range.1 - solid_range.0) as u64
+                } else {
+                    16
+                },
+            ),
         ];
         let buffers: Vec<wgpu::Buffer> = sizes
             .iter()
@@ -332,6 +346,7 @@ impl GpuFluid {
         // Damping zones, compiled into the step's last update.
         let damp_c: &[(&'static str, f64)] = if set.damping.is_empty() { &[] } else { &[("DAMP", 1.0)] };
         let with_shift_damp = |extra: &[(&'static str, f64)]| -> Constants { with_shift(&[extra, damp_c].concat()) };
+        let motion_c: Constants = if solid_mdbc { vec![("SOLID_MDBC", 1.0)] } else { Vec::new() };
         let mut wanted: Vec<(Stage, SphKernel, Constants)> = vec![
             (Stage::Cells, fk::SPH_CELLS, Vec::new()),
             (Stage::Scan, fk::SPH_SCAN, Vec::new()),
@@ -353,8 +368,12 @@ impl GpuFluid {
         // Only the update of the case's integrator is built.
         match set.integrator {
             Integrator::Symplectic => {
-                wanted.push((Stage::Predictor, fk::SPH_INTEGRATE, with(&[])));
-                wanted.push((Stage::Corrector, fk::SPH_INTEGRATE, with_shift_damp(&[("CORRECTOR", 1.0)])));
+                wanted.push((Stage::Predictor, fk::SPH_INTEGRATE, with(&motion_c)));
+                wanted.push((
+                    Stage::Corrector,
+                    fk::SPH_INTEGRATE,
+                    with_shift_damp(&[&[("CORRECTOR", 1.0)], &motion_c[..]].concat()),
+                ));
                 if set.shifting.is_some() {
                     wanted.push((Stage::InteractionShift, fk::SPH_INTERACTION, with_shift(&sps_c)));
                 }
@@ -363,7 +382,7 @@ impl GpuFluid {
                 wanted.push((
                     Stage::Verlet,
                     fk::SPH_VERLET,
-                    with_shift_damp(&[("VERLET_STEPS", f64::from(steps.max(1)))]),
+                    with_shift_damp(&[&[("VERLET_STEPS", f64::from(steps.max(1)))], &motion_c[..]].concat()),
                 ));
             }
         }
@@ -375,7 +394,8 @@ impl GpuFluid {
             if m.slip == SlipMode::NoSlip {
                 c.push(("NOSLIP", 1.0));
             }
-            wanted.push((Stage::Mdbc, fk::SPH_MDBC, c));
+            c.extend(motion_c.iter().copied());
+            wanted.push((Stage::Mdbc, fk::SPH_MDBC, with(&c)));
         }
         let scope = dev.push_error_scope(wgpu::ErrorFilter::Validation);
         let pipes = wanted
@@ -411,6 +431,7 @@ impl GpuFluid {
             prior_exclusions: Vec::new(),
             primed: false,
             normals: false,
+            solid_mdbc,
         };
         f.arm(f32::INFINITY);
         Ok(f)
@@ -534,7 +555,9 @@ impl GpuFluid {
         for s in [Stage::Cells, Stage::Scan, Stage::Scatter, Stage::CellSort] {
             self.dispatch(pass, s);
         }
-        if mdbc && self.normals {
+        // With moving walls the pass also saves their own velocities
+        // (binding::MOTION), which the step moves them with.
+        if mdbc && (self.normals || self.solid_mdbc) {
             self.dispatch(pass, Stage::Mdbc);
         }
         if self.sps {
@@ -735,9 +758,8 @@ impl GpuFluid {
     }
 
     /// mDBC: the vector from each particle to its ghost node (the input of
-    /// `CpuFluid::set_normals`: zero but for fixed walls); `Err` when the
-    /// case has no mDBC, the count differs or a particle other than a fixed
-    /// wall has one.
+    /// `CpuFluid::set_normals`: zero but for walls); `Err` when the case
+    /// has no mDBC, the count differs or a fluid particle has one.
     pub fn set_normals(&mut self, normals: &[[f64; 2]]) -> Result<(), String> {
         if self.set.mdbc.is_none() {
             return Err("GpuFluid: mDBC normals for a case without mDBC (FluidSettings::mdbc)".into());
@@ -748,15 +770,33 @@ impl GpuFluid {
         if normals
             .iter()
             .zip(&self.kind)
-            .any(|(n, k)| *n != [0.0; 2] && *k != FluidKind::Bound)
+            .any(|(n, k)| *n != [0.0; 2] && *k == FluidKind::Fluid)
         {
-            return Err("GpuFluid: only fixed walls take mDBC normals".into());
+            return Err("GpuFluid: only walls take mDBC normals".into());
         }
         let n32: Vec<[f32; 2]> = normals.iter().map(|n| [n[0] as f32, n[1] as f32]).collect();
         self.ctx
             .queue
             .write_buffer(self.buf(binding::NORMAL), 0, bytemuck::cast_slice(&n32));
         self.normals = normals.iter().any(|n| *n != [0.0; 2]);
+        Ok(())
+    }
+
+    /// mDBC on moving walls: the solid dummies' ghost-node vectors now (one
+    /// per dummy, in order; as `CpuFluid::set_solid_normals`).
+    pub fn set_solid_normals(&mut self, normals: &[[f64; 2]]) -> Result<(), String> {
+        let (a, b) = self.solid_range;
+        if !self.solid_mdbc {
+            return Err("GpuFluid: mDBC normals for solid dummies in a case without mDBC or dummies".into());
+        }
+        if normals.len() != b - a {
+            return Err(format!("GpuFluid: {} normals for {} solid dummies", normals.len(), b - a));
+        }
+        let n32: Vec<[f32; 2]> = normals.iter().map(|n| [n[0] as f32, n[1] as f32]).collect();
+        self.ctx
+            .queue
+            .write_buffer(self.buf(binding::NORMAL), 8 * a as u64, bytemuck::cast_slice(&n32));
+        self.normals |= normals.iter().any(|n| *n != [0.0; 2]);
         Ok(())
     }
 

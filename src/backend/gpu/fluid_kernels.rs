@@ -54,8 +54,12 @@ pub mod binding {
     /// mDBC: x_g - x_b of each particle, zero for a DBC particle (vec2; 16
     /// bytes in a case without mDBC).
     pub const NORMAL: u32 = 19;
+    /// mDBC on moving walls: each solid dummy's own velocity, saved by
+    /// `sph_mdbc` before it gives the dummy its no-slip velocity (vec2,
+    /// solid dummies only; 16 bytes in a case without mDBC or dummies).
+    pub const MOTION: u32 = 20;
     /// Number of storage bindings.
-    pub const COUNT_ALL: usize = 20;
+    pub const COUNT_ALL: usize = 21;
 }
 
 use binding::*;
@@ -173,6 +177,7 @@ pub const SPH_MDBC: SphKernel = SphKernel {
         (ORDER, R),
         (FSTATE, W),
         (NORMAL, R),
+        (MOTION, W),
     ],
 };
 
@@ -199,6 +204,7 @@ pub const SPH_INTEGRATE: SphKernel = SphKernel {
         (FSTATE, W),
         (IMPULSE, W),
         (SHIFT, R),
+        (MOTION, R),
     ],
 };
 
@@ -217,6 +223,7 @@ pub const SPH_VERLET: SphKernel = SphKernel {
         (FSTATE, W),
         (IMPULSE, W),
         (SHIFT, R),
+        (MOTION, R),
     ],
 };
 
