@@ -1704,8 +1704,20 @@ fn bad_floatings() {
         (
             "floating/dof",
             omega,
-            r#"<translationDOF x="1" y="0" z="1" />"#,
-            "unknown element inside <floating>",
+            r#"<translationDOF x="2" y="1" z="1" />"#,
+            "x = 2: expected 1 (free) or 0 (fixed)",
+        ),
+        (
+            "floating/rotation_dof",
+            omega,
+            r#"<rotationDOF x="1" y="0.5" z="1" />"#,
+            "y = 0.5: expected 1 (free) or 0 (fixed)",
+        ),
+        (
+            "floating/velini_twice",
+            omega,
+            r#"<linearvelini x="1" y="0" z="0" />"#,
+            "<linearvelini> and <velini> give the same velocity: keep one",
         ),
         (
             "floating/dem",

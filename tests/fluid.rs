@@ -1185,6 +1185,62 @@ fn floating_body_and_fluid_conserve_momentum() {
     assert!(worst < 1e-9, "momentum drifts by {worst:.2e}");
 }
 
+/// DOF constraints (DualSPHysics' `<translationDOF>`, `<rotationDOF>`): the
+/// box of `floating_body_and_fluid_conserve_momentum` held along x and in
+/// rotation (tx = 0, ry = 0) may only move along z. In every row of
+/// Floating.csv its x velocity, x centre and angle are exactly their
+/// start's while the water pushes it along x (its fx and torque not 0);
+/// the z momentum of water plus box stays at its start within 1e-9 of the
+/// total (measured 1e-10, the CSVs' digits) while the x momentum falls by
+/// what the constraint takes up (measured: the water keeps 48.9 of its 54
+/// kg m/s by 0.05 s, where the free box took 2.64 kg m/s of it).
+#[test]
+fn a_body_held_along_x_moves_along_z_only() {
+    let d = pipeline(
+        "xml_cases/floating/FloatingMomentum_Def.xml",
+        "floating_held",
+        &[("tx", "0"), ("ry", "0")],
+        &["--threads", "2"],
+    );
+    let log = std::fs::read_to_string(d.join("Run.log")).unwrap();
+    assert!(log.contains("fixed along x and in rotation"), "Run.log names the fixed DOFs");
+    let (run, body) = (csv(&d.join("RunFluid.csv")), csv(&d.join("Floating.csv")));
+    let mass = 800.0 * 60.0 * 1e-4;
+    let (first, last) = (&body[0], body.last().unwrap());
+    let (mut worst, mut pushed) = (0.0f64, 0.0f64);
+    for b in &body {
+        assert_eq!(
+            (b[1], b[3], b[5], b[6]),
+            (first[1], 0.0, 0.0, 0.0),
+            "held along x and in rotation: {b:?}"
+        );
+        pushed = pushed.max(b[7].abs());
+    }
+    for r in &run {
+        let b = body
+            .iter()
+            .find(|b| (b[0] - r[0]).abs() < 1e-12)
+            .expect("a Floating.csv row at each output");
+        worst = worst.max(((r[5] + mass * b[4] - 27.0) / 54.0).abs());
+    }
+    let px = run.last().unwrap()[4];
+    println!(
+        "held box: {} rows, x {:.6} m, vx 0 and angle 0 throughout, fx up to {pushed:.3} N/m; vz {:.4} m/s at t = {:.3} s; z momentum within {worst:.2e}; water's x momentum {px:.4} kg m/s (54 at the start)",
+        body.len(),
+        first[1],
+        last[4],
+        last[0]
+    );
+    assert!(
+        last[0] > 0.049 && last[4] > 0.15,
+        "the water drags the box along z: {:?}",
+        &last[3..5]
+    );
+    assert!(pushed > 1.0, "the water pushes it along x: {pushed} N/m");
+    assert!(worst < 1e-9, "z momentum drifts by {worst:.2e}");
+    assert!(px < 54.0 - 1.0, "the constraint takes up x momentum: {px}");
+}
+
 /// Archimedes and stability (`xml_cases/floating/FloatingBox_Def.xml`): a
 /// box 0.2 m x 0.1 m of 500 kg/m^3 released 2 cm above its equilibrium in
 /// water 0.3 m deep, turning at 0.5 rad/s, dp = 0.01 m, 1 s. Once settled

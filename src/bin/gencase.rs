@@ -192,8 +192,9 @@ fn run(args: &Args) -> Result<(), String> {
             let n = all.walls.mk.iter().filter(|&&m| m == b.mk).count();
             let mass = b.mass_of(n, case.dp);
             lpmsph::say!(
-                "  {n} wall particles of mk {} are a floating body (<floatings>): mass {mass:.6e} kg per metre",
-                b.mk
+                "  {n} wall particles of mk {} are a floating body (<floatings>): mass {mass:.6e} kg per metre{}",
+                b.mk,
+                b.fixed_words()
             );
         }
         if !all.walls.is_empty() {

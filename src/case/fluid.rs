@@ -327,9 +327,27 @@ pub struct Floating {
     /// `<omegaini y>`: the initial angular velocity about y \[rad/s\]
     /// (positive turns x towards -z, as DualSPHysics' y axis does).
     pub omegaini: f64,
+    /// DualSPHysics' `<translationDOF x z>` and `<rotationDOF y>`: which of
+    /// the body's motions in the x-z plane are free (translation along x,
+    /// along z, rotation about y; default all). A fixed one keeps its
+    /// velocity at zero: the fluid's force and gravity along it are taken
+    /// up by the constraint.
+    pub free: [bool; 3],
 }
 
 impl Floating {
+    /// The fixed DOFs in words (`", fixed along x and in rotation"`;
+    /// empty for a free body), for the logs.
+    pub fn fixed_words(&self) -> String {
+        let names = ["along x", "along z", "in rotation"];
+        let fixed: Vec<&str> = (0..3).filter(|&k| !self.free[k]).map(|k| names[k]).collect();
+        if fixed.is_empty() {
+            String::new()
+        } else {
+            format!(", fixed {} (translationDOF / rotationDOF)", fixed.join(" and "))
+        }
+    }
+
     /// The body's mass \[kg per metre\] over its `n` particles of spacing
     /// `dp` (rhopbody n dp^2 when given by density).
     pub fn mass_of(&self, n: usize, dp: f64) -> f64 {
@@ -349,7 +367,18 @@ pub(super) fn parse_floatings(cx: &Ctx, el: &Element, bound_mks: &[u32], warning
         cx.check(
             e,
             &["mkbound", "rhopbody", "property"],
-            &["massbody", "rhopbody", "center", "inertia", "velini", "omegaini"],
+            &[
+                "massbody",
+                "rhopbody",
+                "center",
+                "inertia",
+                "velini",
+                "linearvelini",
+                "omegaini",
+                "angularvelini",
+                "translationDOF",
+                "rotationDOF",
+            ],
         )?;
         let mk = cx
             .u32_attr(e, "mkbound")?
@@ -400,11 +429,41 @@ pub(super) fn parse_floatings(cx: &Ctx, el: &Element, bound_mks: &[u32], warning
                 Some(cx.positive(c, "y")?)
             }
         };
-        let velini = match cx.one_child(e, "velini")? {
+        // DualSPHysics 5 names the initial velocities linearvelini and
+        // angularvelini, earlier versions velini and omegaini.
+        let either = |a: &str, b: &str| -> R<Option<&Element>> {
+            match (cx.one_child(e, a)?, cx.one_child(e, b)?) {
+                (Some(_), Some(c)) => Err(cx.err(c, format!("<{b}> and <{a}> give the same velocity: keep one"))),
+                (x, y) => Ok(x.or(y)),
+            }
+        };
+        let mut velini = match either("velini", "linearvelini")? {
             Some(c) => cx.point(c, &["comment", "units_comment"])?,
             None => [0.0; 2],
         };
-        let omegaini = match cx.one_child(e, "omegaini")? {
+        // A DOF switch: 1 free, 0 fixed.
+        let dof = |c: &Element, k: &str| -> R<bool> {
+            match cx.opt_f64(c, k)? {
+                None => Ok(true),
+                Some(v) if v == 1.0 => Ok(true),
+                Some(v) if v == 0.0 => Ok(false),
+                Some(v) => Err(cx.err(c, format!("{k} = {v}: expected 1 (free) or 0 (fixed)"))),
+            }
+        };
+        let mut free = [true; 3];
+        if let Some(c) = cx.one_child(e, "translationDOF")? {
+            cx.check(c, &["x", "y", "z", "comment", "units_comment"], &[])?;
+            dof(c, "y")?;
+            free[0] = dof(c, "x")?;
+            free[1] = dof(c, "z")?;
+        }
+        if let Some(c) = cx.one_child(e, "rotationDOF")? {
+            cx.check(c, &["x", "y", "z", "comment", "units_comment"], &[])?;
+            dof(c, "x")?;
+            dof(c, "z")?;
+            free[2] = dof(c, "y")?;
+        }
+        let omegaini = match either("omegaini", "angularvelini")? {
             None => 0.0,
             Some(c) => {
                 cx.check(c, &["x", "y", "z", "comment", "units_comment"], &[])?;
@@ -416,6 +475,34 @@ pub(super) fn parse_floatings(cx: &Ctx, el: &Element, bound_mks: &[u32], warning
                 cx.opt_f64(c, "y")?.unwrap_or(0.0)
             }
         };
+        let mut omegaini = omegaini;
+        // An initial velocity along a fixed DOF is dropped, as DualSPHysics
+        // drops it at the first step.
+        for (k, axis) in [(0, "x"), (1, "z")] {
+            if !free[k] && velini[k] != 0.0 {
+                warnings.push(
+                    cx.err(
+                        e,
+                        format!(
+                            "the initial velocity {axis} = {} m/s left out: translationDOF {axis} = 0 fixes the body along {axis}",
+                            velini[k]
+                        ),
+                    )
+                    .to_string(),
+                );
+                velini[k] = 0.0;
+            }
+        }
+        if !free[2] && omegaini != 0.0 {
+            warnings.push(
+                cx.err(
+                    e,
+                    format!("the initial angular velocity y = {omegaini} rad/s left out: rotationDOF y = 0 keeps the body from turning"),
+                )
+                .to_string(),
+            );
+            omegaini = 0.0;
+        }
         out.push(Floating {
             line: e.line,
             mk,
@@ -424,6 +511,7 @@ pub(super) fn parse_floatings(cx: &Ctx, el: &Element, bound_mks: &[u32], warning
             inertia,
             velini,
             omegaini,
+            free,
         });
     }
     Ok(out)

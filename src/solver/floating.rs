@@ -50,6 +50,9 @@ pub struct Body {
     pub force: [f64; 2],
     /// The fluid's torque about the centre over the last step \[N m per metre\].
     pub torque: f64,
+    /// Free motions: translation along x, along z, rotation about y
+    /// (`<translationDOF>`, `<rotationDOF>`); a fixed one stays at rest.
+    pub free: [bool; 3],
 }
 
 impl Body {
@@ -137,6 +140,7 @@ impl FloatingBodies {
                 omega: f.omegaini,
                 force: [0.0; 2],
                 torque: 0.0,
+                free: f.free,
             });
         }
         let parts = (0..w.len())
@@ -220,9 +224,12 @@ impl FloatingBodies {
             if held {
                 continue;
             }
-            b.vel[0] += dt * (b.force[0] / b.mass + gravity[0]);
-            b.vel[1] += dt * (b.force[1] / b.mass + gravity[1]);
-            b.omega += dt * b.torque / b.inertia;
+            // A fixed DOF takes up the force along it (DualSPHysics'
+            // constraints zero the acceleration and the velocity there).
+            let on = |k: usize| if b.free[k] { 1.0 } else { 0.0 };
+            b.vel[0] = on(0) * (b.vel[0] + dt * (b.force[0] / b.mass + gravity[0]));
+            b.vel[1] = on(1) * (b.vel[1] + dt * (b.force[1] / b.mass + gravity[1]));
+            b.omega = on(2) * (b.omega + dt * b.torque / b.inertia);
             b.center[0] += dt * b.vel[0];
             b.center[1] += dt * b.vel[1];
             b.angle += dt * b.omega;
@@ -303,6 +310,7 @@ mod tests {
                 omega: 0.0,
                 force: [0.0; 2],
                 torque: 0.0,
+                free: [true; 3],
             }],
             parts: pts.iter().map(|p| (0, [p[0] - 0.05, p[1] - 0.05])).collect(),
             walls: HashMap::new(),
@@ -337,5 +345,17 @@ mod tests {
         let before = b.bodies[0].clone();
         b.advance(&imp, &p, 0.01, [0.0, -9.81], 0.03);
         assert_eq!((b.bodies[0].center, b.bodies[0].vel), (before.center, before.vel));
+        // Fixed DOFs (translationDOF x = 0, rotationDOF y = 0): the same
+        // impulse plus a push along x and gravity move it along z only.
+        b.pause = 0.0;
+        b.bodies[0].free = [false, true, false];
+        let push = [[j, 0.0], [j, 0.0], [3.0 * j, 0.0], [3.0 * j, 0.0]];
+        let before = b.bodies[0].clone();
+        b.advance(&push, &p, 0.01, [0.0, -9.81], 0.04);
+        let body = &b.bodies[0];
+        assert!(body.force[0] > 0.0 && body.torque != 0.0, "the fluid pushes and turns it");
+        assert_eq!((body.vel[0], body.omega), (0.0, 0.0), "x and the turn are fixed");
+        assert_eq!((body.center[0], body.angle), (before.center[0], before.angle));
+        assert!((body.vel[1] - (before.vel[1] - 0.0981)).abs() < 1e-15, "z is free: {}", body.vel[1]);
     }
 }

@@ -745,15 +745,16 @@ pub fn run_fluid(
         fb.restore(&r.bodies)?;
     }
     if let Some(fb) = &floating {
-        for b in &fb.bodies {
+        for (b, fc) in fb.bodies.iter().zip(&f.floatings) {
             log::info!(
-                "floating body mk {}: {} particles, mass {:.6e} kg/m, centre ({:.6e}, {:.6e}) m, inertia {:.6e} kg m^2/m{}",
+                "floating body mk {}: {} particles, mass {:.6e} kg/m, centre ({:.6e}, {:.6e}) m, inertia {:.6e} kg m^2/m{}{}",
                 b.mk,
                 (0..fb.len()).filter(|&k| fb.bodies[fb.body_of(k)].mk == b.mk).count(),
                 b.mass,
                 b.center[0],
                 b.center[1],
                 b.inertia,
+                fc.fixed_words(),
                 if f.ft_pause > 0.0 {
                     format!(", held until FtPause = {} s", f.ft_pause)
                 } else {

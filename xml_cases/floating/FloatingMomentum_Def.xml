@@ -6,12 +6,18 @@
      on the box's particles is the pair terms' reaction, so the fluid's
      momentum (RunFluid.csv) plus the box's (its mass times the velocity in
      Floating.csv) stays constant to rounding while the water drags the box
-     along. Test floating_body_and_fluid_conserve_momentum in
-     tests/fluid.rs. -->
+     along. With tx = 0 and ry = 0 (DualSPHysics' <translationDOF x="0">
+     and <rotationDOF y="0">) the box may only move along z: its x
+     velocity and angle stay 0, the constraint takes up the water's push
+     along x, and the z momentum of water plus box stays constant. Tests
+     floating_body_and_fluid_conserve_momentum and
+     a_body_held_along_x_moves_along_z_only in tests/fluid.rs. -->
 <case name="FloatingMomentum">
     <casedef>
         <vars>
             <var name="dp" value="0.01" units_comment="m" />
+            <var name="tx" value="1" comment="translationDOF x: 1 free, 0 fixed" />
+            <var name="ry" value="1" comment="rotationDOF y: 1 free, 0 fixed" />
         </vars>
         <constantsdef>
             <gravity x="0" y="0" z="0" units_comment="m/s^2" />
@@ -56,6 +62,8 @@
         <floatings>
             <floating mkbound="1">
                 <rhopbody value="800" />
+                <translationDOF x="${tx}" y="1" z="1" comment="0: no motion along that axis" />
+                <rotationDOF x="1" y="${ry}" z="1" comment="0: no turn about that axis" />
             </floating>
         </floatings>
     </casedef>
