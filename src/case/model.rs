@@ -188,10 +188,13 @@ impl Transform2 {
     }
     /// The image of the point `p`.
     pub fn apply(&self, p: [f64; 2]) -> [f64; 2] {
-        [
-            self.a[0][0] * p[0] + self.a[0][1] * p[1] + self.t[0],
-            self.a[1][0] * p[0] + self.a[1][1] * p[1] + self.t[1],
-        ]
+        let v = self.apply_vector(p);
+        [v[0] + self.t[0], v[1] + self.t[1]]
+    }
+    /// The image of the vector `v` (the linear part alone: a direction or
+    /// a displacement turns and stretches, it does not move).
+    pub fn apply_vector(&self, v: [f64; 2]) -> [f64; 2] {
+        [self.a[0][0] * v[0] + self.a[0][1] * v[1], self.a[1][0] * v[0] + self.a[1][1] * v[1]]
     }
     /// The inverse map (`None` when the linear part is singular).
     pub fn inverse(&self) -> Option<Transform2> {

@@ -81,6 +81,13 @@ impl Body {
     }
 }
 
+/// The vector `v` turned by `angle` about y (the sense of a body's
+/// angle): x' = x cos + z sin, z' = -x sin + z cos.
+fn rotated(angle: f64, v: [f64; 2]) -> [f64; 2] {
+    let (s, c) = angle.sin_cos();
+    [c * v[0] + s * v[1], -s * v[0] + c * v[1]]
+}
+
 /// The floating bodies of a case and their particles, in the order of the
 /// fluid's moving range.
 pub struct FloatingBodies {
@@ -182,8 +189,7 @@ impl FloatingBodies {
     /// The vector `v` of floating particle `k` at the start (an mDBC
     /// ghost-node vector), turned as its body has turned since.
     pub fn turn(&self, k: usize, v: [f64; 2]) -> [f64; 2] {
-        let (s, c) = self.bodies[self.parts[k].0].angle.sin_cos();
-        [c * v[0] + s * v[1], -s * v[0] + c * v[1]]
+        rotated(self.bodies[self.parts[k].0].angle, v)
     }
 
     /// Positions and velocities of the floating particles now.
@@ -192,9 +198,7 @@ impl FloatingBodies {
             .iter()
             .map(|&(k, r0)| {
                 let b = &self.bodies[k];
-                let (s, c) = b.angle.sin_cos();
-                // Rotation about y: x' = x cos + z sin, z' = -x sin + z cos.
-                let r = [c * r0[0] + s * r0[1], -s * r0[0] + c * r0[1]];
+                let r = rotated(b.angle, r0);
                 let x = [b.center[0] + r[0], b.center[1] + r[1]];
                 // omega about y: v = omega (z, -x) relative to the centre.
                 let v = [b.vel[0] + b.omega * r[1], b.vel[1] - b.omega * r[0]];

@@ -718,20 +718,6 @@ pub fn run_fluid(
     }
     log_fluid(case, f, all, &r);
     let mut moving = MovingWalls::new(f, all, r.periodic);
-    // mDBC on moving walls and floating bodies: the ghost-node vectors of
-    // the moving range at the start, turned with them at every step.
-    let moving_normals: Option<Vec<[f64; 2]>> = f.options.mdbc.and_then(|_| {
-        let g = ghost_vectors(f, all, r.h, case.dp);
-        let n0: Vec<[f64; 2]> = all
-            .walls
-            .mk
-            .iter()
-            .enumerate()
-            .filter(|(_, mk)| f.moves(**mk))
-            .map(|(j, _)| g[nf + j])
-            .collect();
-        n0.iter().any(|n| *n != [0.0; 2]).then_some(n0)
-    });
     let mut floating = super::floating::FloatingBodies::new(&f.floatings, all, case.dp, f.ft_pause, |mk| !f.moves(mk))?;
     // Which particle of the moving range floats (the rest follow <motion>).
     let floats: Vec<bool> = all
@@ -781,11 +767,18 @@ pub fn run_fluid(
     }
     log::info!("stages: {}; backend: {describe}", crate::stages::StagePlan::for_case(case));
     let mut outputs = FluidOutputs::new(case, f, all, out, resume_fluid)?;
-    if f.options.mdbc.is_some() {
-        outputs.set_ghosts(ghost_vectors(f, all, r.h, case.dp));
-    }
     // The moving range (moving walls, floating bodies) follows the fixed walls.
     let first_moving = nf + all.walls.mk.iter().filter(|&&mk| !f.moves(mk)).count();
+    // mDBC: every particle's ghost-node vector at the start (the
+    // snapshots' Ghost); those of the moving range, when one has any, are
+    // turned with their walls and bodies at every step.
+    let mut moving_normals: Option<Vec<[f64; 2]>> = None;
+    if f.options.mdbc.is_some() {
+        let g = ghost_vectors(f, all, r.h, case.dp);
+        let n0 = &g[first_moving..first_moving + floats.len()];
+        moving_normals = n0.iter().any(|n| *n != [0.0; 2]).then(|| n0.to_vec());
+        outputs.set_ghosts(g);
+    }
     let start = Instant::now();
     let cpu0 = process_cpu_seconds();
     let mut next_out = resume_fluid.map(|r| r.0.next_out).unwrap_or(0.0);
@@ -826,7 +819,7 @@ pub fn run_fluid(
                 if let Some(n0) = &moving_normals {
                     // The ghost nodes of the moving walls at the snapshot's time.
                     if let Some(m) = &mut moving {
-                        m.at(time);
+                        m.turn_to(time);
                     }
                     outputs.set_moving_ghosts(first_moving, &turned_ghosts(n0, &floats, moving.as_ref(), floating.as_ref()));
                 }
@@ -1031,8 +1024,9 @@ pub struct MovingWalls {
     /// leaves the period comes back at its other end (the plate of a
     /// Couette flow sliding along a periodic channel).
     periodic: Periodic,
-    /// Each object's rotation (initial -> now) at the last [`Self::at`].
-    turns: Vec<[[f64; 2]; 2]>,
+    /// Each object's map (initial -> now) at the last [`Self::at`] or
+    /// [`Self::turn_to`].
+    maps: Vec<crate::case::model::Transform2>,
 }
 
 impl MovingWalls {
@@ -1055,7 +1049,7 @@ impl MovingWalls {
             cursors: f.motion.iter().map(|o| o.cursor()).collect(),
             parts,
             periodic,
-            turns: vec![[[1.0, 0.0], [0.0, 1.0]]; f.motion.len()],
+            maps: vec![crate::case::model::Transform2::IDENTITY; f.motion.len()],
         })
     }
 
@@ -1073,13 +1067,7 @@ impl MovingWalls {
     /// object's walk resumes where the last call left it), the positions
     /// in the period along periodic axes.
     pub fn at(&mut self, t: f64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
-        let poses: Vec<_> = self
-            .objects
-            .iter()
-            .zip(self.cursors.iter_mut())
-            .map(|(o, c)| o.pose_from(c, t))
-            .collect();
-        self.turns = poses.iter().map(|p: &crate::case::motion::Pose| p.map.a).collect();
+        let poses = self.poses(t);
         let periodic = self.periodic;
         self.parts
             .iter()
@@ -1090,12 +1078,30 @@ impl MovingWalls {
             .unzip()
     }
 
+    /// Each object's pose at `t` (its walk resumes where the last call
+    /// left it), kept for [`Self::turn`].
+    fn poses(&mut self, t: f64) -> Vec<crate::case::motion::Pose> {
+        let poses: Vec<_> = self
+            .objects
+            .iter()
+            .zip(self.cursors.iter_mut())
+            .map(|(o, c)| o.pose_from(c, t))
+            .collect();
+        self.maps = poses.iter().map(|p| p.map).collect();
+        poses
+    }
+
+    /// The objects' poses at `t` for [`Self::turn`], without placing the
+    /// particles (a snapshot's ghost nodes between steps).
+    pub fn turn_to(&mut self, t: f64) {
+        self.poses(t);
+    }
+
     /// The vector `v` of moving particle `k` at its start (an mDBC
     /// ghost-node vector), turned as its object has turned at the last
-    /// [`Self::at`].
+    /// [`Self::at`] or [`Self::turn_to`].
     pub fn turn(&self, k: usize, v: [f64; 2]) -> [f64; 2] {
-        let a = self.turns[self.parts[k].0];
-        [a[0][0] * v[0] + a[0][1] * v[1], a[1][0] * v[0] + a[1][1] * v[1]]
+        self.maps[self.parts[k].0].apply_vector(v)
     }
 
     /// `Err` naming the group, the time and the place when a moving

@@ -774,10 +774,7 @@ impl GpuFluid {
         {
             return Err("GpuFluid: only walls take mDBC normals".into());
         }
-        let n32: Vec<[f32; 2]> = normals.iter().map(|n| [n[0] as f32, n[1] as f32]).collect();
-        self.ctx
-            .queue
-            .write_buffer(self.buf(binding::NORMAL), 0, bytemuck::cast_slice(&n32));
+        self.write_normals(0, normals);
         self.normals = normals.iter().any(|n| *n != [0.0; 2]);
         Ok(())
     }
@@ -792,12 +789,18 @@ impl GpuFluid {
         if normals.len() != b - a {
             return Err(format!("GpuFluid: {} normals for {} solid dummies", normals.len(), b - a));
         }
+        self.write_normals(a, normals);
+        self.normals |= normals.iter().any(|n| *n != [0.0; 2]);
+        Ok(())
+    }
+
+    /// Writes `normals` (f32) into the ghost-node vectors from particle
+    /// `first` on.
+    fn write_normals(&self, first: usize, normals: &[[f64; 2]]) {
         let n32: Vec<[f32; 2]> = normals.iter().map(|n| [n[0] as f32, n[1] as f32]).collect();
         self.ctx
             .queue
-            .write_buffer(self.buf(binding::NORMAL), 8 * a as u64, bytemuck::cast_slice(&n32));
-        self.normals |= normals.iter().any(|n| *n != [0.0; 2]);
-        Ok(())
+            .write_buffer(self.buf(binding::NORMAL), 8 * first as u64, bytemuck::cast_slice(&n32));
     }
 
     /// Sets every particle's velocity (the constructor starts at rest, as
