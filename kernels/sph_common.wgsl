@@ -119,6 +119,12 @@ fn is_active(info: u32) -> bool {
     return (info & 6u) == 0u;
 }
 
+// The floating body of a non-fluid particle: k + 1 for body k, 0 for none
+// (the upper bits of its info; a fluid particle's hold its exclusion step).
+fn body_of(info: u32) -> u32 {
+    return select(info >> 3u, 0u, is_fluid(info));
+}
+
 // (1 + x)^e - 1 without the cancellation of pow(1 + x, e) - 1 for small x
 // (the EOS and Fourtakas' hydrostatic term at the densities of water): the
 // binomial series up to x^10 for |x| < 0.05, pow otherwise.

@@ -13,11 +13,18 @@
 // grad C = sum_j V_j F r_ij and div r = -sum_j V_j F r^2 into shift (with
 // w = 1 when a wall neighbour switches its shift off: any wall in mode 1,
 // a fixed one in mode 2).
+// With floating bodies (override CONTACT; DualSPHysics' RigidAlgorithm 1)
+// a non-fluid particle also pairs with the non-fluid ones of another body
+// (a body's with the walls and the other bodies, a wall's with the bodies),
+// each side with its own mass: continuity for both, and a body's particle
+// gets in ace.xy its own mass times the pair's acceleration (artificial
+// viscosity alpha with another body, alpha ViscoBoundFactor with a wall).
 // CPU twin: CpuFluid::forces_of and CpuFluid::reaction_of with
 // stages::sph::pair.
 
 override SPS: bool = false;
 override SHIFT: bool = false;
+override CONTACT: bool = false;
 
 @group(0) @binding(0) var<storage, read> pos: array<vec2<f32>>;
 @group(0) @binding(1) var<storage, read> vel: array<vec2<f32>>;
@@ -92,6 +99,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
     }
     let fluid_i = is_fluid(inf);
     let solid_i = is_solid(i);
+    let body_i = body_of(inf);
     let pi = pos[i];
     let vi = vel[i];
     let ri = rho[i];
@@ -119,8 +127,22 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
             let kb = start[c.y];
             for (var k = start[c.x]; k < kb; k++) {
                 let j = order[k];
-                let fluid_j = is_fluid(info[j]);
-                if (j == i || (!fluid_i && !fluid_j)) {
+                let inf_j = info[j];
+                let fluid_j = is_fluid(inf_j);
+                // A contact pair: two non-fluid particles, one of a
+                // floating body and the other of none or another.
+                var touch = false;
+                if (!fluid_i && !fluid_j) {
+                    if (!CONTACT) {
+                        continue;
+                    }
+                    let body_j = body_of(inf_j);
+                    touch = body_i != body_j && (body_i | body_j) != 0u;
+                    if (!touch) {
+                        continue;
+                    }
+                }
+                if (j == i) {
                     continue;
                 }
                 let d = nearest(pi - pos[j]);
@@ -151,7 +173,13 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
                     tj = tau[j];
                 }
                 if (!fluid_i) {
-                    if (solid_i) {
+                    if (touch) {
+                        if (body_i != 0u) {
+                            // The contact's force on the body's particle i.
+                            let m = momentum(d, r2, r, f, dv, rhoi, rhoj, p_i, press[j], mj, body_of(inf_j) != 0u, ti, tj);
+                            react += mi * m.xy;
+                        }
+                    } else if (solid_i) {
                         // The pair's acceleration of fluid j (partner i of mass m_j).
                         let m = momentum(-d, r2, r, f, -dv, rhoj, rhoi, press[j], p_i, mj, false, tj, ti);
                         react -= mj * m.xy;

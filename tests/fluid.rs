@@ -1401,35 +1401,121 @@ fn turning_box_between_mdbc_walls_keeps_archimedes_buoyancy() {
 }
 
 /// The box of `FloatingBox_Def.xml` lifted above the water and thrown at
-/// 3 m/s against the tank's right wall: body-wall contact is not
-/// modelled, so the run stops with that diagnosis (exit 1, no Run.summary)
-/// when the body comes within dp/2 of the wall's particles, and keeps its
-/// last good snapshot. (Where fluid lies between them, a body comes to
-/// rest on the fluid layer instead: a box of 2000 kg/m^3 sinking onto the
-/// floor, docs/VALIDATION.md "Floating bodies".)
+/// 3 m/s against the tank's right wall (DualSPHysics' RigidAlgorithm 1:
+/// the body meets the wall through the SPH pair terms, as fluid meets a
+/// DBC wall). It bounces back: its x velocity reverses to between 85 and
+/// 100 % of the 3 m/s it hit with (measured 96.2 %: the artificial
+/// viscosity takes 7.5 % of its energy; with the particles moved at the
+/// velocity of the step's start, 102.7 %), its particles keep at least
+/// dp/2 from the wall's (measured 1.0 dp at the closest), and the wall's
+/// push peaks at thousands of N/m (measured 14.6 kN/m, 150 g) for a few
+/// ms.
 #[test]
-fn box_thrown_against_a_wall_stops_the_run_with_a_diagnosis() {
-    let d = scratch("floating_thrown");
-    let g = gencase(
+fn box_thrown_against_a_wall_bounces_off_it() {
+    let d = pipeline(
         "xml_cases/floating/FloatingBox_Def.xml",
-        &d,
-        &[("lift", "0.12"), ("vx", "3"), ("tmax", "0.3"), ("tout", "0.02")],
+        "floating_thrown",
+        &[("lift", "0.12"), ("vx", "3"), ("tmax", "0.11"), ("tout", "0.002")],
+        &["--threads", "2"],
     );
-    assert!(g.status.success());
-    let s = solver(&d, &["--threads", "2"]);
-    let err = String::from_utf8_lossy(&s.stderr);
-    println!("thrown box: {}", err.trim());
-    assert_eq!(s.status.code(), Some(1), "{err}");
-    assert!(!d.join("Run.summary").exists());
-    for says in [
-        "the floating body mk 1 reaches the walls at t = ",
-        "body-wall contact",
-        "is not offered",
-        "Last good snapshot",
-    ] {
-        assert!(err.contains(says), "'{says}' in {err}");
-    }
     let rows = csv(&d.join("Floating.csv"));
+    let (first, last) = (&rows[0], rows.last().unwrap());
+    // The box's right particles are 0.095 m right of its centre; the
+    // wall's first particles at x = 0.805 m.
+    let closest = rows.iter().map(|r| 0.805 - (r[1] + 0.095)).fold(f64::INFINITY, f64::min);
+    let push = rows.iter().map(|r| -r[7]).fold(0.0f64, f64::max);
+    let restitution = -last[3] / first[3];
+    println!(
+        "thrown box: back at {:.4} m/s ({:.1} % of {:.1} m/s) at t = {:.3} s; closest to the wall {:.2} dp; the wall's push up to {push:.0} N/m",
+        last[3],
+        100.0 * restitution,
+        first[3],
+        last[0],
+        closest / 0.01
+    );
+    assert_eq!(first[3], 3.0);
+    assert!(restitution > 0.85 && restitution <= 1.0, "bounced back at {:.4} m/s", last[3]);
+    assert!(closest > 0.005, "the box came within {closest:.4} m of the wall's particles");
+    assert!(push > 1000.0, "the wall's push peaks at {push:.1} N/m");
+}
+
+/// Two floating boxes of `FloatingCollision_Def.xml` (10 and 5 kg/m)
+/// collide off-centre without gravity: their particles push each other
+/// through the SPH pair terms (RigidAlgorithm 1), pair by pair equal,
+/// opposite and along the line between them, so in every row of
+/// Floating.csv the bodies' momentum (5, 0) kg m/s per metre and angular
+/// momentum about the origin (0.1 kg m^2/s per metre) stay at their start
+/// within 1e-7 (measured 1.0e-9 and 2.5e-8: the CSV's ten digits and the
+/// seven of the inertia in Run.log; with the torques' arms taken at the
+/// step's start rather than where the corrector's force acts, the angular
+/// momentum drifted by 4.7e-4). The heavy box comes back (measured -0.19
+/// m/s), the light one leaves at 1.39 m/s, both turning, with 88-100 % of
+/// the kinetic energy (measured 92.6 %), and
+/// the run completes (no particle within dp/2 of the other body's).
+#[test]
+fn floating_bodies_collide_and_keep_their_momentum() {
+    let d = pipeline(
+        "xml_cases/floating/FloatingCollision_Def.xml",
+        "floating_collision",
+        &[],
+        &["--threads", "2"],
+    );
+    assert!(d.join("Run.summary").exists());
+    let log = std::fs::read_to_string(d.join("Run.log")).unwrap();
+    // The inertia each body was given (Run.log: "inertia X kg m^2/m").
+    let inertia: Vec<f64> = log
+        .lines()
+        .filter(|l| l.contains("floating body mk"))
+        .filter_map(|l| l.split("inertia ").nth(1)?.split_whitespace().next()?.parse().ok())
+        .collect();
+    assert_eq!(inertia.len(), 2, "{log}");
+    let mass = [10.0, 5.0];
+    let rows = csv(&d.join("Floating.csv"));
+    // Per body: cx, cz, vx, vz, angle, omega at columns 1 + 9 k.
+    let sums = |r: &[f64]| {
+        let (mut p, mut l, mut e) = ([0.0f64; 2], 0.0f64, 0.0f64);
+        for k in 0..2 {
+            let b = &r[1 + 9 * k..];
+            p[0] += mass[k] * b[2];
+            p[1] += mass[k] * b[3];
+            // About y: r_z p_x - r_x p_z, plus I omega.
+            l += mass[k] * (b[1] * b[2] - b[0] * b[3]) + inertia[k] * b[5];
+            e += 0.5 * mass[k] * (b[2] * b[2] + b[3] * b[3]) + 0.5 * inertia[k] * b[5] * b[5];
+        }
+        (p, l, e)
+    };
+    let (p0, l0, e0) = sums(&rows[0]);
+    let (mut dp, mut dl) = (0.0f64, 0.0f64);
+    for r in &rows {
+        let (p, l, _) = sums(r);
+        dp = dp.max((p[0] - p0[0]).abs()).max((p[1] - p0[1]).abs());
+        dl = dl.max((l - l0).abs());
+    }
     let last = rows.last().unwrap();
-    assert!(last[1] > 0.65 && last[0] < 0.15, "it reached the wall at x = 0.8 m: {last:?}");
+    let (_, _, e1) = sums(last);
+    println!(
+        "colliding boxes: momentum ({:.6}, {:.6}) within {dp:.2e}, angular momentum {l0:.6} within {dl:.2e}; after: ({:.4}, {:.4}) and ({:.4}, {:.4}) m/s, turning at {:.3} and {:.3} rad/s, {:.1} % of the kinetic energy",
+        p0[0],
+        p0[1],
+        last[3],
+        last[4],
+        last[12],
+        last[13],
+        last[6],
+        last[15],
+        100.0 * e1 / e0
+    );
+    assert!(
+        (p0[0] - 5.0).abs() < 1e-12 && p0[1] == 0.0 && (l0 - 0.1).abs() < 1e-12,
+        "the start: {p0:?}, {l0}"
+    );
+    assert!(dp < 1e-7 && dl < 1e-7, "momentum off by {dp:.2e}, angular momentum by {dl:.2e}");
+    assert!(
+        last[3] < 0.0 && last[12] > 1.0,
+        "the boxes bounce apart: {} and {} m/s",
+        last[3],
+        last[12]
+    );
+    assert!(last[6] != 0.0 && last[15] != 0.0, "the off-centre blow turns them");
+    assert!(e1 < e0 && e1 > 0.88 * e0, "kinetic energy {e1:.4} of {e0:.4} J/m");
 }

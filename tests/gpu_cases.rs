@@ -400,3 +400,42 @@ fn floating_body_on_the_gpu_matches_the_cpu() {
     assert!(dv < 1e-4, "box velocity differs by {dv:e}");
     assert!(drift < 1e-5, "GPU momentum drift {drift:e}");
 }
+
+/// The floating bodies' contact (RigidAlgorithm 1: the non-fluid pairs of
+/// override CONTACT in sph_interaction.wgsl) on the GPU against the CPU:
+/// the two boxes of `xml_cases/floating/FloatingCollision_Def.xml` collide
+/// off-centre and bounce apart. The same steps (800); after the blow every
+/// velocity within 1e-5 m/s and every angular velocity within 1e-4 rad/s
+/// of the CPU's (measured 7.4e-8 and 6.2e-6; without the contact pairs the
+/// boxes pass into each other and the run stops), and
+/// on the GPU too the bodies' momentum within 1e-5 of its start (5, 0)
+/// kg m/s per metre.
+#[test]
+fn floating_collision_on_the_gpu_matches_the_cpu() {
+    if skip() {
+        return;
+    }
+    let case = "xml_cases/floating/FloatingCollision_Def.xml";
+    let cpu = pipeline(case, "floating_collision_cpu", &[], &["--backend", "cpu"]);
+    let gpu = pipeline(case, "floating_collision_gpu", &[], &["--backend", "gpu"]);
+    assert!(summary_value(&gpu, "backend").starts_with("gpu f32 fluid"));
+    let (sc, sg): (i64, i64) = (
+        summary_value(&cpu, "steps").parse().unwrap(),
+        summary_value(&gpu, "steps").parse().unwrap(),
+    );
+    let (bc, bg) = (csv(&cpu.join("Floating.csv")), csv(&gpu.join("Floating.csv")));
+    let (a, b) = (bc.last().unwrap(), bg.last().unwrap());
+    // Per body k: vx, vz at columns 3 + 9 k, 4 + 9 k; omega at 6 + 9 k.
+    let dv = [3, 4, 12, 13].iter().map(|&c| (a[c] - b[c]).abs()).fold(0.0f64, f64::max);
+    let dw = [6, 15].iter().map(|&c| (a[c] - b[c]).abs()).fold(0.0f64, f64::max);
+    let drift = ((10.0 * b[3] + 5.0 * b[12] - 5.0).powi(2) + (10.0 * b[4] + 5.0 * b[13]).powi(2)).sqrt() / 5.0;
+    println!(
+        "colliding boxes, CPU {sc} steps, GPU {sg}: velocities after the blow within {dv:.2e} m/s, angular velocities within {dw:.2e} rad/s (CPU box 2 at {:.5} m/s, {:.4} rad/s); GPU momentum within {drift:.2e}",
+        a[12], a[15]
+    );
+    assert!(a[3] < 0.0 && a[12] > 1.0, "the boxes bounce apart on the CPU");
+    assert!((sc - sg).abs() <= 1, "steps {sc} vs {sg}");
+    assert!(dv < 1e-5, "velocities differ by {dv:e}");
+    assert!(dw < 1e-4, "angular velocities differ by {dw:e}");
+    assert!(drift < 1e-5, "GPU momentum drift {drift:e}");
+}

@@ -434,3 +434,20 @@ fn restart_continues_a_floating_body_run_bit_for_bit() {
         "0.08",
     );
 }
+
+/// Two floating bodies restarted in the middle of their collision
+/// (`xml_cases/floating/FloatingCollision_Def.xml`, stopped at 0.05 s
+/// while their particles push each other) continue bit for bit: the
+/// contact keeps no state beyond the densities, and the velocities the
+/// fluid step sees come from the bodies' last force and the last dt, both
+/// in the checkpoint.
+#[test]
+fn restart_continues_a_floating_collision_bit_for_bit() {
+    cpu_continues_bit_for_bit(
+        "xml_cases/floating/FloatingCollision_Def.xml",
+        "restart_floating_collision",
+        &[("tmax", "0.07")],
+        "0.05",
+        "0.07",
+    );
+}

@@ -180,6 +180,10 @@ pub struct CpuFluid {
     /// dummy's own velocity, saved by the correction before it gives the
     /// dummy its no-slip velocity; the step moves the dummies with it.
     motion: Option<Vec<[f64; 2]>>,
+    /// Floating bodies' contact (DualSPHysics' RigidAlgorithm 1): each
+    /// particle's body, 0 for none and k + 1 for body k; empty without
+    /// floating bodies ([`Self::set_bodies`]).
+    body: Vec<u32>,
 }
 
 /// Cell-linked list over the domain, cells of size 2h (along a periodic
@@ -488,6 +492,47 @@ impl CpuFluid {
             cells,
             normals: Vec::new(),
             motion: None,
+            body: Vec::new(),
+        }
+    }
+
+    /// Floating bodies (DualSPHysics' RigidAlgorithm 1, "SPH" solid-solid
+    /// interaction): `body[i]` is k + 1 for a particle of body k, 0 for
+    /// any other. A body's particles then interact through the SPH pair
+    /// terms with the wall particles (fixed and moving) and with the
+    /// particles of the other bodies, as a fluid particle does with a DBC
+    /// wall, each side with its own mass (a body's particle M / n): both
+    /// densities rise by continuity as they close in, their Tait pressures
+    /// push them apart, and the force on the body's particle joins the
+    /// fluid's ([`Self::take_impulse`]). The walls' motion is prescribed,
+    /// so they take no force.
+    ///
+    /// # Panics
+    /// When there is not one entry per particle, or a particle that is not
+    /// a solid dummy has a body.
+    pub fn set_bodies(&mut self, body: Vec<u32>) {
+        assert_eq!(body.len(), self.len(), "one body entry per particle");
+        assert!(
+            body.iter().zip(&self.kind).all(|(b, k)| *b == 0 || *k == FluidKind::Solid),
+            "only solid dummies belong to floating bodies"
+        );
+        self.body = if body.iter().any(|&b| b != 0) { body } else { Vec::new() };
+    }
+
+    /// Each particle's floating body as [`Self::set_bodies`] took it
+    /// (empty without floating bodies).
+    pub fn bodies(&self) -> &[u32] {
+        &self.body
+    }
+
+    /// True when non-fluid particles `i` and `j` are in contact pairs: one
+    /// of them belongs to a floating body and the other to no body or
+    /// another one ([`Self::set_bodies`]).
+    #[inline(always)]
+    fn touches(&self, i: usize, j: usize) -> bool {
+        !self.body.is_empty() && {
+            let (a, b) = (self.body[i], self.body[j]);
+            a != b && (a | b) != 0
         }
     }
 
@@ -858,9 +903,11 @@ impl CpuFluid {
         let si = self.side(i);
         let (mut a, mut drho, mut vdt) = ([0.0f64; 2], 0.0f64, 0.0f64);
         if self.kind[i] != FluidKind::Fluid {
-            // A boundary or a solid dummy: continuity with the fluid neighbours.
+            // A boundary or a solid dummy: continuity with the fluid
+            // neighbours and, in contact pairs of floating bodies, with the
+            // other non-fluid particles (their own masses).
             self.cells.for_in_support::<P>(&self.pos, si.pos, |j| {
-                if j == i || self.kind[j] != FluidKind::Fluid {
+                if j == i || (self.kind[j] != FluidKind::Fluid && !self.touches(i, j)) {
                     return;
                 }
                 let mut sj = self.side(j);
@@ -917,7 +964,9 @@ impl CpuFluid {
     /// Force of the fluid on solid dummy `k` at the current state \[N per
     /// metre\]: minus the sum over its fluid neighbours i of m_i times the
     /// acceleration the pair gives i (the same pair term as in
-    /// [`Self::forces_of`], so the pair conserves momentum).
+    /// [`Self::forces_of`], so the pair conserves momentum); for a floating
+    /// body's particle plus the force of its contact pairs
+    /// ([`Self::set_bodies`]).
     fn reaction_of(&self, k: usize, tau: Option<&[[f64; 3]]>) -> [f64; 2] {
         if self.set.periodic.any() {
             self.reaction_with::<true>(k, tau)
@@ -942,6 +991,28 @@ impl CpuFluid {
                 f[1] -= si.mass * a[1];
             }
         });
+        if !self.body.is_empty() && self.body[k] != 0 {
+            // Contact pairs of a floating body's particle: the pair's
+            // acceleration of k times its own mass (no SPS: the stresses of
+            // non-fluid particles are zero).
+            let c = &self.set.sph;
+            let sk = self.side(k);
+            self.cells.for_in_support::<P>(&self.pos, sk.pos, |j| {
+                if self.kind[j] == FluidKind::Fluid || !self.touches(k, j) {
+                    return;
+                }
+                let mut sj = self.side(j);
+                if P {
+                    sj.pos = self.set.periodic.image(sk.pos, sj.pos);
+                }
+                // Artificial viscosity: a body's partner as a fluid one
+                // (alpha), a wall's with ViscoBoundFactor.
+                if let Some(t) = pair(c, &sk, &sj, true, self.body[j] != 0) {
+                    f[0] += sk.mass * t.acc[0];
+                    f[1] += sk.mass * t.acc[1];
+                }
+            });
+        }
         f
     }
 

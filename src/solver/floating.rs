@@ -21,9 +21,17 @@
 //! axis). Until `FtPause` the bodies are held still and the impulse is
 //! dropped.
 //!
-//! Contact between a body and the walls (DualSPHysics' DEM or Chrono) is
-//! not modelled: a body particle that comes within dp/2 of a fixed wall
-//! particle stops the run with that diagnosis.
+//! Bodies touch the walls and each other as in DualSPHysics'
+//! RigidAlgorithm 1 ("SPH" solid-solid interaction): a body's particles
+//! pair with the wall particles and with the other bodies' particles
+//! through the SPH pair terms, as fluid particles with a DBC wall
+//! (`CpuFluid::set_bodies`), and the force of those pairs joins the fluid's
+//! impulse. The fluid step moves the particles with the velocity the body
+//! will have at the step's end ([`FloatingBodies::step_velocities`]). A
+//! body particle that still comes within dp/2 of a fixed wall particle or
+//! of another body's particle stops the run with that diagnosis
+//! ([`FloatingBodies::check_contact`]); DualSPHysics' DEM and Chrono
+//! contacts (friction, restitution by material) are not offered.
 
 use crate::case::fluid::Floating;
 use crate::model::walls::CaseParticles;
@@ -96,7 +104,7 @@ pub struct FloatingBodies {
     /// Body and position relative to its centre at the start of each
     /// floating particle, in the order of the walls.
     parts: Vec<(usize, [f64; 2])>,
-    /// Fixed wall particles in cells of dp (the contact check).
+    /// Fixed wall particles in cells of dp (the passage check).
     walls: HashMap<(i64, i64), Vec<[f64; 2]>>,
     dp: f64,
     /// FtPause \[s\].
@@ -207,10 +215,50 @@ impl FloatingBodies {
             .unzip()
     }
 
+    /// The velocities of the floating particles for the coming step of
+    /// about `dt` from time `t` (the last step's dt): each body's velocity
+    /// at the step's end as the last step's force and torque, with
+    /// `gravity`, predict it (v + dt a, omega + dt alpha; a fixed DOF and a
+    /// held body stay at rest). [`Self::advance`] moves a body over the
+    /// step with its velocity at the end (the symplectic Euler step), so
+    /// the fluid's continuity sees the particles close in on the walls and
+    /// on each other as they will: with the velocity at the start instead,
+    /// the densities of a contact lag its closing and opening by one step
+    /// and a box thrown against a wall came back 2.7 % faster than it hit.
+    pub fn step_velocities(&self, dt: f64, gravity: [f64; 2], t: f64) -> Vec<[f64; 2]> {
+        let held = t + dt <= self.pause;
+        let ahead: Vec<([f64; 2], f64)> = self
+            .bodies
+            .iter()
+            .map(|b| {
+                if held {
+                    return ([0.0; 2], 0.0);
+                }
+                let on = |k: usize| if b.free[k] { 1.0 } else { 0.0 };
+                (
+                    [
+                        on(0) * (b.vel[0] + dt * (b.force[0] / b.mass + gravity[0])),
+                        on(1) * (b.vel[1] + dt * (b.force[1] / b.mass + gravity[1])),
+                    ],
+                    on(2) * (b.omega + dt * b.torque / b.inertia),
+                )
+            })
+            .collect();
+        self.parts
+            .iter()
+            .map(|&(k, r0)| {
+                let (v, w) = ahead[k];
+                let r = rotated(self.bodies[k].angle, r0);
+                [v[0] + w * r[1], v[1] - w * r[0]]
+            })
+            .collect()
+    }
+
     /// Advances every body by `dt` from the fluid's impulse on each
-    /// floating particle over the step (`impulse`, in order) at the poses
-    /// `pos` of its start, with `gravity`; until FtPause (`t_end` is the
-    /// step's end) the bodies stay still.
+    /// floating particle over the step (`impulse`, in order) acting at
+    /// `pos` (the places where the fluid step evaluated it: the torque's
+    /// arms from the centres at the step's start), with `gravity`; until
+    /// FtPause (`t_end` is the step's end) the bodies stay still.
     pub fn advance(&mut self, impulse: &[[f64; 2]], pos: &[[f64; 2]], dt: f64, gravity: [f64; 2], t_end: f64) {
         let mut f = vec![[0.0f64; 3]; self.bodies.len()];
         for ((&(k, _), j), x) in self.parts.iter().zip(impulse).zip(pos) {
@@ -240,26 +288,43 @@ impl FloatingBodies {
         }
     }
 
-    /// `Err` with the diagnosis when a floating particle at `pos` lies
-    /// within dp/2 of a fixed wall particle at time `t` (contact is not
-    /// modelled).
+    /// `Err` with the diagnosis when a floating particle at `pos` has come
+    /// within dp/2 of a fixed wall particle or of another body's particle
+    /// at time `t`: the contact's repulsion (the DBC pressures of the pair
+    /// terms, `CpuFluid::set_bodies`) did not hold it, and the body would
+    /// pass into the wall or the other body.
     pub fn check_contact(&self, pos: &[[f64; 2]], t: f64) -> Result<(), String> {
         let lim2 = 0.25 * self.dp * self.dp;
+        let near = |p: [f64; 2], q: [f64; 2]| (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) < lim2;
+        let advice = "the contact's repulsion (the DBC pressures) did not hold it: lower the impact speed or raise the speed of sound (coefsound, speedsound)";
+        let mut bodies: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+        if self.bodies.len() > 1 {
+            for (k, p) in pos.iter().enumerate() {
+                bodies.entry(cell(*p, self.dp)).or_default().push(k);
+            }
+        }
         for (k, p) in pos.iter().enumerate() {
             let (cx, cz) = cell(*p, self.dp);
+            let mk = self.bodies[self.parts[k].0].mk;
             for dz in -1..=1 {
                 for dx in -1..=1 {
-                    for q in self.walls.get(&(cx + dx, cz + dz)).into_iter().flatten() {
-                        if (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) < lim2 {
-                            return Err(format!(
-                                "the floating body mk {} reaches the walls at t = {t:.6e} s (a particle at ({:.6e}, {:.6e}) within dp/2 of the wall particle at ({:.6e}, {:.6e})): body-wall contact (DualSPHysics' DEM or Chrono) is not offered; keep the body clear of the walls",
-                                self.bodies[self.parts[k].0].mk,
-                                p[0],
-                                p[1],
-                                q[0],
-                                q[1]
-                            ));
-                        }
+                    if let Some(q) = self.walls.get(&(cx + dx, cz + dz)).into_iter().flatten().find(|q| near(*p, **q)) {
+                        return Err(format!(
+                            "the floating body mk {mk} passes into the walls at t = {t:.6e} s (a particle at ({:.6e}, {:.6e}) within dp/2 of the wall particle at ({:.6e}, {:.6e})): {advice}",
+                            p[0], p[1], q[0], q[1]
+                        ));
+                    }
+                    let other = bodies
+                        .get(&(cx + dx, cz + dz))
+                        .into_iter()
+                        .flatten()
+                        .find(|&&m| self.parts[m].0 != self.parts[k].0 && near(*p, pos[m]));
+                    if let Some(&m) = other {
+                        return Err(format!(
+                            "the floating bodies mk {mk} and mk {} pass into each other at t = {t:.6e} s (particles at ({:.6e}, {:.6e}) and ({:.6e}, {:.6e}), within dp/2): {advice}",
+                            self.bodies[self.parts[m].0].mk,
+                            p[0], p[1], pos[m][0], pos[m][1]
+                        ));
                     }
                 }
             }

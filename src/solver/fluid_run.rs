@@ -190,8 +190,22 @@ pub fn build(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidResolved
         pos.push(*p);
     }
     let rho = pos.iter().map(|p| eos.hydrostatic_density((r.z_top - p[1]).max(0.0), g)).collect();
-    let mass = vec![f.constants.rhop0 * dp * dp; n];
+    let mut mass = vec![f.constants.rhop0 * dp * dp; n];
+    // A floating body's particles: each its share M / n of the body's mass
+    // (DualSPHysics' FtoMasspg), the mass of its contact pairs, and its
+    // body (1 + its index) for the contact (CpuFluid::set_bodies).
+    let nf = all.fluid.len();
+    let mut body = vec![0u32; n];
+    for (k, fb) in f.floatings.iter().enumerate() {
+        let members: Vec<usize> = (0..all.walls.len()).filter(|&i| all.walls.mk[i] == fb.mk).collect();
+        let m = fb.mass_of(members.len(), dp) / members.len().max(1) as f64;
+        for i in members {
+            mass[nf + i] = m;
+            body[nf + i] = k as u32 + 1;
+        }
+    }
     let mut fl = CpuFluid::new(set, kind, pos, rho, mass);
+    fl.set_bodies(body);
     for (i, mk) in all.fluid.mk.iter().enumerate() {
         if let Some(v) = f.initial_velocities.iter().find(|v| v.mk == *mk) {
             fl.vel[i] = v.velocity;
@@ -661,7 +675,15 @@ fn open_gpu_fluid(cpu: &CpuFluid, choice: BackendChoice) -> Result<Option<GpuFlu
         Err(e) => return fallback(e),
     };
     log::info!("GPU adapter: {}", ctx.describe());
-    let mut g = match GpuFluid::new(ctx, cpu.set, cpu.kind.clone(), cpu.pos.clone(), cpu.rho.clone(), cpu.mass.clone()) {
+    let mut g = match GpuFluid::with_bodies(
+        ctx,
+        cpu.set,
+        cpu.kind.clone(),
+        cpu.pos.clone(),
+        cpu.rho.clone(),
+        cpu.mass.clone(),
+        cpu.bodies().to_vec(),
+    ) {
         Ok(g) => g,
         Err(e) => return fallback(e),
     };
@@ -881,7 +903,9 @@ pub fn run_fluid(
                     }
                     None => (Vec::new().into_iter(), Vec::new().into_iter()),
                 };
-                let (fp, fv) = floating.as_ref().map_or((Vec::new(), Vec::new()), |fb| fb.poses());
+                let (fp, fv) = floating.as_ref().map_or((Vec::new(), Vec::new()), |fb| {
+                    (fb.poses().0, fb.step_velocities(b.last_dt(), case.gravity, t))
+                });
                 if let Some(fb) = &floating {
                     fb.check_contact(&fp, t)?;
                     check_body_inside(&fp, r.domain, t, fb)?;
@@ -908,7 +932,19 @@ pub fn run_fluid(
                 if let Some(fb) = &mut floating {
                     let imp = b.take_impulse()?;
                     let imp: Vec<[f64; 2]> = imp.iter().zip(&floats).filter(|(_, &fk)| fk).map(|(j, _)| *j).collect();
-                    fb.advance(&imp, &fp, dt, case.gravity, b.time());
+                    // The torque's arms from where the force of the impulse
+                    // acted: the symplectic step's corrector interacts at
+                    // n + 1/2, Verlet's one interaction at n (angular
+                    // momentum then balances pair by pair).
+                    let at: Vec<[f64; 2]> = match f.options.integrator {
+                        crate::stages::sph::Integrator::Symplectic => fp
+                            .iter()
+                            .zip(&fv)
+                            .map(|(x, v)| [x[0] + 0.5 * dt * v[0], x[1] + 0.5 * dt * v[1]])
+                            .collect(),
+                        crate::stages::sph::Integrator::Verlet { .. } => fp.clone(),
+                    };
+                    fb.advance(&imp, &at, dt, case.gravity, b.time());
                 }
                 Ok(())
             })()

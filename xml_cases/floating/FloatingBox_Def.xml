@@ -7,13 +7,13 @@
      heaves and settles; set turning (wy), it rocks about upright, as its
      metacentric height GM = B^2 / (12 d) - (H - d) / 2 = 0.042 m is
      positive. With
-     rhob = 2000 it sinks and comes to rest on the fluid layer over the
-     floor; lifted above the water and thrown sideways (vx) it reaches the
-     right wall's particles, and the run stops with that diagnosis
-     (body-wall contact is not modelled). Floating.csv holds its centre,
-     velocity, angle and the fluid's force and torque. Tests
+     rhob = 2000 it sinks and comes to rest on the floor; lifted above the
+     water and thrown sideways (vx) it bounces off the right wall
+     (RigidAlgorithm 1: the body meets the walls through the SPH pair
+     terms, as the fluid does). Floating.csv holds its centre, velocity,
+     angle and the fluid's (and the walls') force and torque. Tests
      floating_box_settles_at_the_archimedes_draft and
-     box_thrown_against_a_wall_stops_the_run_with_a_diagnosis in
+     box_thrown_against_a_wall_bounces_off_it in
      tests/fluid.rs; table in docs/VALIDATION.md. -->
 <case name="FloatingBox">
     <casedef>

@@ -113,6 +113,9 @@ pub struct GpuFluid {
     /// mDBC in a case with solid dummies (moving walls, floating bodies):
     /// the kernels keep the dummies' own velocities (binding::MOTION).
     solid_mdbc: bool,
+    /// Each particle's floating body (0 none, k + 1 body k; empty without
+    /// floating bodies), kept in the upper bits of its INFO word.
+    body: Vec<u32>,
 }
 
 /// Word of the device's fluid state that counts the steps (FS_STEPS of sph_common.wgsl).
@@ -120,6 +123,16 @@ const FS_STEPS_WORD: usize = 2;
 /// Word of the device's fluid state that makes the next Verlet step an
 /// Euler step (FS_EULER of sph_common.wgsl).
 const FS_EULER_WORD: usize = 11;
+
+/// A particle's INFO word (sph_common.wgsl): bit 0 fluid, bits 1-2 the
+/// exclusion (`why`, 0 none); a fluid particle's upper bits hold the step
+/// of its exclusion (written by the kernels), a floating body's particle's
+/// its body k + 1 (from `body`, empty without floating bodies).
+fn info_word(kind: FluidKind, body: &[u32], i: usize, why: u32) -> u32 {
+    let fluid = (kind == FluidKind::Fluid) as u32;
+    let b = if body.is_empty() { 0 } else { body[i] };
+    fluid | (why << 1) | (b << 3)
+}
 
 fn dispatch_dims(items: usize, max_dim: u32) -> [u32; 2] {
     let total = (items as u32).div_ceil(WORKGROUP).max(1);
@@ -138,15 +151,36 @@ impl GpuFluid {
         rho: Vec<f64>,
         mass: Vec<f64>,
     ) -> Result<Self, String> {
+        Self::with_bodies(ctx, set, kind, pos, rho, mass, Vec::new())
+    }
+
+    /// [`Self::new`] with floating bodies' contact: `body[i]` is k + 1 for
+    /// a particle of floating body k, 0 for any other (empty: none), as
+    /// `CpuFluid::set_bodies`; the contact pairs are compiled into the
+    /// interaction (override CONTACT) only when some particle floats.
+    pub fn with_bodies(
+        ctx: Arc<GpuContext>,
+        set: FluidSettings,
+        kind: Vec<FluidKind>,
+        pos: Vec<[f64; 2]>,
+        rho: Vec<f64>,
+        mass: Vec<f64>,
+        body: Vec<u32>,
+    ) -> Result<Self, String> {
         let n = pos.len();
-        if kind.len() != n || rho.len() != n || mass.len() != n {
+        if kind.len() != n || rho.len() != n || mass.len() != n || !(body.is_empty() || body.len() == n) {
             return Err(format!(
-                "GpuFluid: {n} positions but {} kinds, {} densities, {} masses",
+                "GpuFluid: {n} positions but {} kinds, {} densities, {} masses, {} body entries",
                 kind.len(),
                 rho.len(),
-                mass.len()
+                mass.len(),
+                body.len()
             ));
         }
+        if body.iter().zip(&kind).any(|(b, k)| *b != 0 && *k != FluidKind::Solid) {
+            return Err("GpuFluid: only solid dummies belong to floating bodies".into());
+        }
+        let body = if body.iter().any(|&b| b != 0) { body } else { Vec::new() };
         let c = &set.sph;
         let (lo, hi) = set.domain;
         let size = c.kernel.support();
@@ -301,7 +335,7 @@ impl GpuFluid {
         let pos32: Vec<[f32; 2]> = pos.iter().map(|p| [(p[0] - lo[0]) as f32, (p[1] - lo[1]) as f32]).collect();
         let rho32: Vec<f32> = rho.iter().map(|r| (r - e.rho0) as f32).collect();
         let mass32: Vec<f32> = mass.iter().map(|&m| m as f32).collect();
-        let info: Vec<u32> = kind.iter().map(|k| (*k == FluidKind::Fluid) as u32).collect();
+        let info: Vec<u32> = (0..n).map(|i| info_word(kind[i], &body, i, 0)).collect();
         q.write_buffer(&buffers[binding::POS as usize], 0, bytemuck::cast_slice(&pos32));
         q.write_buffer(&buffers[binding::RHO as usize], 0, bytemuck::cast_slice(&rho32));
         q.write_buffer(&buffers[binding::MASS as usize], 0, bytemuck::cast_slice(&mass32));
@@ -346,6 +380,11 @@ impl GpuFluid {
         // Damping zones, compiled into the step's last update.
         let damp_c: &[(&'static str, f64)] = if set.damping.is_empty() { &[] } else { &[("DAMP", 1.0)] };
         let with_shift_damp = |extra: &[(&'static str, f64)]| -> Constants { with_shift(&[extra, damp_c].concat()) };
+        // The interaction's own switches: SPS, and the floating bodies' contact pairs.
+        let mut inter_c = sps_c.clone();
+        if !body.is_empty() {
+            inter_c.push(("CONTACT", 1.0));
+        }
         let motion_c: Constants = if solid_mdbc { vec![("SOLID_MDBC", 1.0)] } else { Vec::new() };
         let mut wanted: Vec<(Stage, SphKernel, Constants)> = vec![
             (Stage::Cells, fk::SPH_CELLS, Vec::new()),
@@ -358,9 +397,9 @@ impl GpuFluid {
                 Stage::Interaction,
                 fk::SPH_INTERACTION,
                 if matches!(set.integrator, Integrator::Verlet { .. }) {
-                    with_shift(&sps_c)
+                    with_shift(&inter_c)
                 } else {
-                    with(&sps_c)
+                    with(&inter_c)
                 },
             ),
             (Stage::Dt, fk::SPH_DT, Vec::new()),
@@ -375,7 +414,7 @@ impl GpuFluid {
                     with_shift_damp(&[&[("CORRECTOR", 1.0)], &motion_c[..]].concat()),
                 ));
                 if set.shifting.is_some() {
-                    wanted.push((Stage::InteractionShift, fk::SPH_INTERACTION, with_shift(&sps_c)));
+                    wanted.push((Stage::InteractionShift, fk::SPH_INTERACTION, with_shift(&inter_c)));
                 }
             }
             Integrator::Verlet { steps } => {
@@ -432,6 +471,7 @@ impl GpuFluid {
             primed: false,
             normals: false,
             solid_mdbc,
+            body,
         };
         f.arm(f32::INFINITY);
         Ok(f)
@@ -849,7 +889,7 @@ impl GpuFluid {
                         e as u32 + 1
                     }
                 };
-                (self.kind[i] == FluidKind::Fluid) as u32 | (why << 1)
+                info_word(self.kind[i], &self.body, i, why)
             })
             .collect();
         let mut words = [0u32; 7];
