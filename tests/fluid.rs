@@ -1439,6 +1439,71 @@ fn box_thrown_against_a_wall_bounces_off_it() {
     assert!(push > 1000.0, "the wall's push peaks at {push:.1} N/m");
 }
 
+/// The box of `FloatingDrop_Def.xml` (16 kg/m, weight 156.96 N/m) set on
+/// a dry floor, its particles a dp above the floor's: the pressures of
+/// its pairs with the floor's particles (RigidAlgorithm 1) carry it. Over
+/// 0.8-1 s the force on it is its weight within 1 % (measured 156.97 N/m,
+/// +0.01 %), its centre stays within 0.1 dp of where it was set (measured
+/// 0.094 mm at most) and it is at rest (|vz| < 1 mm/s). A contact that held a
+/// load only while closing (the pin-ball of `<collisions>`) would let it
+/// sink.
+#[test]
+fn box_set_on_a_dry_floor_rests_on_it() {
+    let d = pipeline(
+        "xml_cases/floating/FloatingDrop_Def.xml",
+        "floating_rest",
+        &[("drop", "0")],
+        &["--threads", "2"],
+    );
+    let rows = csv(&d.join("Floating.csv"));
+    let weight = 800.0 * 0.02 * 9.81;
+    let late: Vec<&Vec<f64>> = rows.iter().filter(|r| r[0] > 0.8 - 1e-9).collect();
+    let fz = late.iter().map(|r| r[8]).sum::<f64>() / late.len() as f64;
+    let sink = rows.iter().map(|r| (r[2] - 0.05).abs()).fold(0.0f64, f64::max);
+    let last = rows.last().unwrap();
+    println!(
+        "box on a dry floor: force {fz:.3} N/m over 0.8-1 s against its weight {weight:.3} ({:+.2} %), centre at most {:.3} mm from where it was set, vz {:.2e} m/s at {:.2} s",
+        100.0 * (fz / weight - 1.0),
+        1e3 * sink,
+        last[4],
+        last[0]
+    );
+    assert!(late.len() >= 20 && last[0] > 0.999, "the run's rows");
+    assert!((fz / weight - 1.0).abs() < 0.01, "the floor carries {fz:.3} N/m of {weight:.3}");
+    assert!(sink < 0.001, "the box moved {sink:.2e} m");
+    assert!(last[4].abs() < 1e-3, "still moving at {} m/s", last[4]);
+}
+
+/// The box of `FloatingDrop_Def.xml` dropped 5 cm onto a dry floor
+/// strikes at 1 m/s and bounces: the floor's push peaks above 10 times
+/// its weight (measured 3.3 kN/m, 21 times), its centre never comes
+/// closer to the floor than where the box set on it rests, and it rises
+/// back to 80-100 % of the height it fell (measured 94.9 % at 0.2 s: the
+/// artificial viscosity takes about 5 % of its energy at each blow).
+#[test]
+fn box_dropped_on_a_dry_floor_bounces_off_it() {
+    let d = pipeline(
+        "xml_cases/floating/FloatingDrop_Def.xml",
+        "floating_drop",
+        &[("tmax", "0.25")],
+        &["--threads", "2"],
+    );
+    let rows = csv(&d.join("Floating.csv"));
+    let weight = 800.0 * 0.02 * 9.81;
+    let lowest = rows.iter().map(|r| r[2]).fold(f64::INFINITY, f64::min);
+    let apex = rows.iter().filter(|r| r[0] > 0.12).map(|r| r[2]).fold(0.0f64, f64::max);
+    let push = rows.iter().map(|r| r[8]).fold(0.0f64, f64::max);
+    let back = (apex - 0.05) / 0.05;
+    println!(
+        "box dropped on a dry floor: lowest centre {lowest:.5} m, back up to {apex:.5} m ({:.1} % of its fall), the floor's push up to {push:.0} N/m ({:.1} times its weight)",
+        100.0 * back,
+        push / weight
+    );
+    assert!(lowest > 0.05, "the box came down to {lowest} m");
+    assert!(push > 10.0 * weight, "the floor pushes up to {push:.1} N/m");
+    assert!(back > 0.8 && back <= 1.0, "it rose back to {:.1} % of its fall", 100.0 * back);
+}
+
 /// Two floating boxes of `FloatingCollision_Def.xml` (10 and 5 kg/m)
 /// collide off-centre without gravity: their particles push each other
 /// through the SPH pair terms (RigidAlgorithm 1), pair by pair equal,
