@@ -1504,6 +1504,82 @@ fn box_dropped_on_a_dry_floor_bounces_off_it() {
     assert!(back > 0.8 && back <= 1.0, "it rose back to {:.1} % of its fall", 100.0 * back);
 }
 
+/// The box of `FloatingDrop_Def.xml` set on the dry floor and a `<motion>`
+/// wall (the pusher, 8 dp to its left) driven at 0.2 m/s into it: the
+/// moving wall's particles pair with the box's as the fixed walls' do.
+/// The pusher reaches the box at 0.3 s and kicks it ahead (measured up to
+/// 0.34 m/s), its particles never within 1.5 dp of the box's (measured
+/// 1.81 dp at the closest); the box then slides on along the floor,
+/// braked by the artificial viscosity of its pairs with the floor
+/// (measured 8-10 N/m, 6 % of its weight), and stays on it (its centre
+/// within 1 cm of where it was set, the tilt below 5 degrees; measured
+/// 5.3 mm and 2.76 degrees). Without the moving wall's pairs the pusher
+/// would pass through the box.
+#[test]
+fn a_moving_wall_pushes_a_box_along_the_floor() {
+    let d = pipeline(
+        "xml_cases/floating/FloatingDrop_Def.xml",
+        "floating_push",
+        &[("drop", "0"), ("push", "0.2"), ("tmax", "0.6")],
+        &["--threads", "2"],
+    );
+    let rows = csv(&d.join("Floating.csv"));
+    // The pusher's right particles at x = 0.025 m + 0.2 t, the box's left
+    // ones 0.095 m left of its centre.
+    let gap = rows
+        .iter()
+        .map(|r| (r[1] - 0.095) - (0.025 + 0.2 * r[0]))
+        .fold(f64::INFINITY, f64::min);
+    let top = rows.iter().map(|r| r[3]).fold(0.0f64, f64::max);
+    let rise = rows.iter().map(|r| (r[2] - 0.05).abs()).fold(0.0f64, f64::max);
+    let tilt = rows.iter().map(|r| r[5].abs()).fold(0.0f64, f64::max);
+    let last = rows.last().unwrap();
+    println!(
+        "pushed box: closest to the pusher {:.2} dp, up to {top:.4} m/s, {:.4} m/s and {:.4} m along at {:.2} s, its centre at most {:.2} mm off the floor's rest, tilted at most {tilt:.2} deg",
+        gap / 0.01,
+        last[3],
+        last[1] - 0.2,
+        last[0],
+        1e3 * rise
+    );
+    assert!(gap > 0.015, "the pusher came within {gap:.4} m of the box");
+    assert!(
+        top > 0.15 && last[1] > 0.25,
+        "the box is pushed along: up to {top} m/s, to x = {}",
+        last[1]
+    );
+    assert!(rise < 0.01 && tilt < 5.0, "the box stays on the floor: {rise} m, {tilt} deg");
+}
+
+/// The pusher of `a_moving_wall_pushes_a_box_along_the_floor` driven at
+/// 8 m/s (c0 / 2.5; the solver warns that c0 < 10 |v_max|): the DBC
+/// pressures cannot stop the box's particles within the support, a
+/// particle comes within dp/2 of the pusher's (measured at 9.4 ms), and
+/// the run stops with that diagnosis (exit 1, no Run.summary, the last
+/// good snapshot named) instead of letting the wall pass through the body.
+#[test]
+fn a_body_driven_into_by_a_wall_stops_the_run_with_a_diagnosis() {
+    let d = scratch("floating_passage");
+    let g = gencase(
+        "xml_cases/floating/FloatingDrop_Def.xml",
+        &d,
+        &[("drop", "0"), ("push", "8"), ("tmax", "0.03")],
+    );
+    assert!(g.status.success());
+    let s = solver(&d, &["--threads", "2"]);
+    let err = String::from_utf8_lossy(&s.stderr);
+    println!("driven wall: {}", err.trim());
+    assert_eq!(s.status.code(), Some(1), "{err}");
+    assert!(!d.join("Run.summary").exists());
+    for says in [
+        "the floating body mk 1 passes into the walls at t = ",
+        "raise the speed of sound",
+        "Last good snapshot",
+    ] {
+        assert!(err.contains(says), "'{says}' in {err}");
+    }
+}
+
 /// Two floating boxes of `FloatingCollision_Def.xml` (10 and 5 kg/m)
 /// collide off-centre without gravity: their particles push each other
 /// through the SPH pair terms (RigidAlgorithm 1), pair by pair equal,

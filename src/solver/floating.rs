@@ -28,8 +28,8 @@
 //! (`CpuFluid::set_bodies`), and the force of those pairs joins the fluid's
 //! impulse. The fluid step moves the particles with the velocity the body
 //! will have at the step's end ([`FloatingBodies::step_velocities`]). A
-//! body particle that still comes within dp/2 of a fixed wall particle or
-//! of another body's particle stops the run with that diagnosis
+//! body particle that still comes within dp/2 of a wall particle (fixed or
+//! moving) or of another body's particle stops the run with that diagnosis
 //! ([`FloatingBodies::check_contact`]); DualSPHysics' DEM and Chrono
 //! contacts (friction, restitution by material) are not offered.
 
@@ -289,11 +289,12 @@ impl FloatingBodies {
     }
 
     /// `Err` with the diagnosis when a floating particle at `pos` has come
-    /// within dp/2 of a fixed wall particle or of another body's particle
-    /// at time `t`: the contact's repulsion (the DBC pressures of the pair
-    /// terms, `CpuFluid::set_bodies`) did not hold it, and the body would
-    /// pass into the wall or the other body.
-    pub fn check_contact(&self, pos: &[[f64; 2]], t: f64) -> Result<(), String> {
+    /// within dp/2 of a wall particle (a fixed one, or one of the `<motion>`
+    /// walls now at `moving`) or of another body's particle at time `t`:
+    /// the contact's repulsion (the DBC pressures of the pair terms,
+    /// `CpuFluid::set_bodies`) did not hold it, and the body would pass
+    /// into the wall or the other body.
+    pub fn check_contact(&self, pos: &[[f64; 2]], moving: &[[f64; 2]], t: f64) -> Result<(), String> {
         let lim2 = 0.25 * self.dp * self.dp;
         let near = |p: [f64; 2], q: [f64; 2]| (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) < lim2;
         let advice = "the contact's repulsion (the DBC pressures) did not hold it: lower the impact speed or raise the speed of sound (coefsound, speedsound)";
@@ -303,19 +304,31 @@ impl FloatingBodies {
                 bodies.entry(cell(*p, self.dp)).or_default().push(k);
             }
         }
+        let mut walls_now: HashMap<(i64, i64), Vec<[f64; 2]>> = HashMap::new();
+        for q in moving {
+            walls_now.entry(cell(*q, self.dp)).or_default().push(*q);
+        }
         for (k, p) in pos.iter().enumerate() {
             let (cx, cz) = cell(*p, self.dp);
             let mk = self.bodies[self.parts[k].0].mk;
             for dz in -1..=1 {
                 for dx in -1..=1 {
-                    if let Some(q) = self.walls.get(&(cx + dx, cz + dz)).into_iter().flatten().find(|q| near(*p, **q)) {
+                    let key = (cx + dx, cz + dz);
+                    let wall = self
+                        .walls
+                        .get(&key)
+                        .into_iter()
+                        .chain(walls_now.get(&key))
+                        .flatten()
+                        .find(|q| near(*p, **q));
+                    if let Some(q) = wall {
                         return Err(format!(
                             "the floating body mk {mk} passes into the walls at t = {t:.6e} s (a particle at ({:.6e}, {:.6e}) within dp/2 of the wall particle at ({:.6e}, {:.6e})): {advice}",
                             p[0], p[1], q[0], q[1]
                         ));
                     }
                     let other = bodies
-                        .get(&(cx + dx, cz + dz))
+                        .get(&key)
                         .into_iter()
                         .flatten()
                         .find(|&&m| self.parts[m].0 != self.parts[k].0 && near(*p, pos[m]));

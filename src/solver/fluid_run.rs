@@ -895,21 +895,22 @@ pub fn run_fluid(
             let b = fl.coupled_mut();
             let t = b.time();
             (|| -> Result<(), String> {
-                let (mut mp, mut mv) = match &mut moving {
+                let (walls_at, walls_vel) = match &mut moving {
                     Some(m) => {
                         let (p, v) = m.at(t);
                         m.check_inside(&p, r.domain, t)?;
-                        (p.into_iter(), v.into_iter())
+                        (p, v)
                     }
-                    None => (Vec::new().into_iter(), Vec::new().into_iter()),
+                    None => (Vec::new(), Vec::new()),
                 };
                 let (fp, fv) = floating.as_ref().map_or((Vec::new(), Vec::new()), |fb| {
                     (fb.poses().0, fb.step_velocities(b.last_dt(), case.gravity, t))
                 });
                 if let Some(fb) = &floating {
-                    fb.check_contact(&fp, t)?;
+                    fb.check_contact(&fp, &walls_at, t)?;
                     check_body_inside(&fp, r.domain, t, fb)?;
                 }
+                let (mut mp, mut mv) = (walls_at.into_iter(), walls_vel.into_iter());
                 let (mut fpi, mut fvi) = (fp.iter(), fv.iter());
                 let (mut p, mut v) = (Vec::with_capacity(floats.len()), Vec::with_capacity(floats.len()));
                 for &fk in &floats {

@@ -7,9 +7,13 @@
      it is set on the floor (its particles a dp above the floor's) and
      rests there: the pressures of the pairs carry its weight. Dropped
      from drop = 0.05 m it strikes at 1 m/s and bounces, the artificial
-     viscosity taking a few per cent of its energy at each blow. Tests
-     box_set_on_a_dry_floor_rests_on_it and
-     box_dropped_on_a_dry_floor_bounces_off_it in tests/fluid.rs; table in
+     viscosity taking a few per cent of its energy at each blow. The
+     pusher, a <motion> wall standing 7 dp left of the box, moves at push
+     m/s (0: it stands still); set on the floor (drop = 0), the box is
+     pushed along by it through the same pair terms. Tests
+     box_set_on_a_dry_floor_rests_on_it,
+     box_dropped_on_a_dry_floor_bounces_off_it and
+     a_moving_wall_pushes_a_box_along_the_floor in tests/fluid.rs; table in
      docs/VALIDATION.md. -->
 <case name="FloatingDrop">
     <casedef>
@@ -18,6 +22,7 @@
             <var name="tmax" value="1" units_comment="s" />
             <var name="drop" value="0.05" units_comment="m: the box's bottom starts this far above the floor's particles" />
             <var name="rhob" value="800" units_comment="kg/m^3: the box's density" />
+            <var name="push" value="0" units_comment="m/s: the speed of the pusher (a moving wall left of the box)" />
         </vars>
         <constantsdef>
             <gravity x="0" y="0" z="-9.81" units_comment="m/s^2" />
@@ -46,6 +51,12 @@
                         <point x="0.5" y="0" z="0" />
                         <size x="0.1" y="0" z="0.03" />
                     </drawbox>
+                    <setmkbound mk="2" />
+                    <drawbox comment="the pusher, a wall 3 dp thick on the floor left of the box (a motion group)">
+                        <boxfill>solid</boxfill>
+                        <point x="0" y="0" z="0" />
+                        <size x="#3*Dp" y="0" z="0.08" />
+                    </drawbox>
                     <setmkbound mk="1" />
                     <drawbox comment="the box">
                         <boxfill>solid</boxfill>
@@ -55,6 +66,14 @@
                 </mainlist>
             </commands>
         </geometry>
+        <motion>
+            <objreal ref="2">
+                <begin mov="1" start="0" />
+                <mvrect id="1" duration="1000">
+                    <vel x="${push}" y="0" z="0" units_comment="m/s" />
+                </mvrect>
+            </objreal>
+        </motion>
         <floatings>
             <floating mkbound="1" rhopbody="${rhob}" />
         </floatings>
