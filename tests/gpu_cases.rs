@@ -366,6 +366,18 @@ fn turning_mdbc_box_on_the_gpu_matches_the_cpu() {
     assert!(vel < 1e-3, "velocity off the box differs by {vel:e}");
 }
 
+/// A floating-body case run on the CPU (`<name>_cpu`) and on the GPU
+/// (`<name>_gpu`, asserted to be the f32 GPU fluid): the GPU run's
+/// directory, both step counts and both last rows of Floating.csv.
+fn floating_on_both(case: &str, name: &str) -> (std::path::PathBuf, i64, i64, Vec<f64>, Vec<f64>) {
+    let cpu = pipeline(case, &format!("{name}_cpu"), &[], &["--backend", "cpu"]);
+    let gpu = pipeline(case, &format!("{name}_gpu"), &[], &["--backend", "gpu"]);
+    assert!(summary_value(&gpu, "backend").starts_with("gpu f32 fluid"));
+    let steps = |d: &std::path::Path| -> i64 { summary_value(d, "steps").parse().unwrap() };
+    let last = |d: &std::path::Path| csv(&d.join("Floating.csv")).pop().expect("a row of Floating.csv");
+    (gpu.clone(), steps(&cpu), steps(&gpu), last(&cpu), last(&gpu))
+}
+
 /// Floating bodies on the GPU (f32; the host moves the bodies from the
 /// impulse the device returns each step) against the CPU (f64): the
 /// momentum case of `xml_cases/floating` (a water block dragging a box
@@ -377,16 +389,7 @@ fn floating_body_on_the_gpu_matches_the_cpu() {
     if skip() {
         return;
     }
-    let case = "xml_cases/floating/FloatingMomentum_Def.xml";
-    let cpu = pipeline(case, "floating_gpu_case_cpu", &[], &["--backend", "cpu"]);
-    let gpu = pipeline(case, "floating_gpu_case_gpu", &[], &["--backend", "gpu"]);
-    assert!(summary_value(&gpu, "backend").starts_with("gpu f32 fluid"));
-    let (sc, sg): (i64, i64) = (
-        summary_value(&cpu, "steps").parse().unwrap(),
-        summary_value(&gpu, "steps").parse().unwrap(),
-    );
-    let (bc, bg) = (csv(&cpu.join("Floating.csv")), csv(&gpu.join("Floating.csv")));
-    let (a, b) = (bc.last().unwrap(), bg.last().unwrap());
+    let (gpu, sc, sg, a, b) = floating_on_both("xml_cases/floating/FloatingMomentum_Def.xml", "floating_gpu_case");
     let dv = ((a[3] - b[3]).powi(2) + (a[4] - b[4]).powi(2)).sqrt() / 1.118;
     let run = csv(&gpu.join("RunFluid.csv"));
     let mass = 800.0 * 60.0 * 1e-4;
@@ -415,16 +418,7 @@ fn floating_collision_on_the_gpu_matches_the_cpu() {
     if skip() {
         return;
     }
-    let case = "xml_cases/floating/FloatingCollision_Def.xml";
-    let cpu = pipeline(case, "floating_collision_cpu", &[], &["--backend", "cpu"]);
-    let gpu = pipeline(case, "floating_collision_gpu", &[], &["--backend", "gpu"]);
-    assert!(summary_value(&gpu, "backend").starts_with("gpu f32 fluid"));
-    let (sc, sg): (i64, i64) = (
-        summary_value(&cpu, "steps").parse().unwrap(),
-        summary_value(&gpu, "steps").parse().unwrap(),
-    );
-    let (bc, bg) = (csv(&cpu.join("Floating.csv")), csv(&gpu.join("Floating.csv")));
-    let (a, b) = (bc.last().unwrap(), bg.last().unwrap());
+    let (_, sc, sg, a, b) = floating_on_both("xml_cases/floating/FloatingCollision_Def.xml", "floating_collision");
     // Per body k: vx, vz at columns 3 + 9 k, 4 + 9 k; omega at 6 + 9 k.
     let dv = [3, 4, 12, 13].iter().map(|&c| (a[c] - b[c]).abs()).fold(0.0f64, f64::max);
     let dw = [6, 15].iter().map(|&c| (a[c] - b[c]).abs()).fold(0.0f64, f64::max);
