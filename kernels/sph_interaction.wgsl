@@ -132,11 +132,12 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
                 // A contact pair: two non-fluid particles, one of a
                 // floating body and the other of none or another.
                 var touch = false;
+                var body_j = 0u;
                 if (!fluid_i && !fluid_j) {
                     if (!CONTACT) {
                         continue;
                     }
-                    let body_j = body_of(inf_j);
+                    body_j = body_of(inf_j);
                     touch = body_i != body_j && (body_i | body_j) != 0u;
                     if (!touch) {
                         continue;
@@ -176,7 +177,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) 
                     if (touch) {
                         if (body_i != 0u) {
                             // The contact's force on the body's particle i.
-                            let m = momentum(d, r2, r, f, dv, rhoi, rhoj, p_i, press[j], mj, body_of(inf_j) != 0u, ti, tj);
+                            let m = momentum(d, r2, r, f, dv, rhoi, rhoj, p_i, press[j], mj, body_j != 0u, ti, tj);
                             react += mi * m.xy;
                         }
                     } else if (solid_i) {

@@ -981,38 +981,34 @@ impl CpuFluid {
         if self.kind[k] != FluidKind::Solid {
             return f;
         }
-        self.cells.for_in_support::<P>(&self.pos, self.pos[k], |i| {
-            if self.kind[i] != FluidKind::Fluid || !self.is_active(i) {
-                return;
-            }
-            let si = self.side(i);
-            if let Some((a, ..)) = self.pair_of::<P>(i, &si, k, tau) {
-                f[0] -= si.mass * a[0];
-                f[1] -= si.mass * a[1];
-            }
-        });
-        if !self.body.is_empty() && self.body[k] != 0 {
-            // Contact pairs of a floating body's particle: the pair's
-            // acceleration of k times its own mass (no SPS: the stresses of
-            // non-fluid particles are zero).
-            let c = &self.set.sph;
-            let sk = self.side(k);
-            self.cells.for_in_support::<P>(&self.pos, sk.pos, |j| {
-                if self.kind[j] == FluidKind::Fluid || !self.touches(k, j) {
+        // A floating body's particle also takes the force of its contact
+        // pairs: the pair's acceleration of k times its own mass (no SPS:
+        // the stresses of non-fluid particles are zero).
+        let contact = !self.body.is_empty() && self.body[k] != 0;
+        let sk = self.side(k);
+        self.cells.for_in_support::<P>(&self.pos, sk.pos, |j| {
+            if self.kind[j] == FluidKind::Fluid {
+                if !self.is_active(j) {
                     return;
                 }
+                let sj = self.side(j);
+                if let Some((a, ..)) = self.pair_of::<P>(j, &sj, k, tau) {
+                    f[0] -= sj.mass * a[0];
+                    f[1] -= sj.mass * a[1];
+                }
+            } else if contact && self.touches(k, j) {
                 let mut sj = self.side(j);
                 if P {
                     sj.pos = self.set.periodic.image(sk.pos, sj.pos);
                 }
                 // Artificial viscosity: a body's partner as a fluid one
                 // (alpha), a wall's with ViscoBoundFactor.
-                if let Some(t) = pair(c, &sk, &sj, true, self.body[j] != 0) {
+                if let Some(t) = pair(&self.set.sph, &sk, &sj, true, self.body[j] != 0) {
                     f[0] += sk.mass * t.acc[0];
                     f[1] += sk.mass * t.acc[1];
                 }
-            });
-        }
+            }
+        });
         f
     }
 

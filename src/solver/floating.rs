@@ -27,7 +27,7 @@
 //! through the SPH pair terms, as fluid particles with a DBC wall
 //! (`CpuFluid::set_bodies`), and the force of those pairs joins the fluid's
 //! impulse. The fluid step moves the particles with the velocity the body
-//! will have at the step's end ([`FloatingBodies::step_velocities`]). A
+//! will have at the step's end ([`FloatingBodies::step_poses`]). A
 //! body particle that still comes within dp/2 of a wall particle (fixed or
 //! moving) or of another body's particle stops the run with that diagnosis
 //! ([`FloatingBodies::check_contact`]); DualSPHysics' DEM and Chrono
@@ -202,56 +202,52 @@ impl FloatingBodies {
 
     /// Positions and velocities of the floating particles now.
     pub fn poses(&self) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+        self.placed(|b| (b.vel, b.omega))
+    }
+
+    /// Positions of the floating particles now, and their velocities for
+    /// the coming step of about `dt` from time `t` (the last step's dt):
+    /// each body's velocity at the step's end as the last step's force and
+    /// torque, with `gravity`, predict it (v + dt a, omega + dt alpha; a
+    /// fixed DOF and a held body stay at rest). [`Self::advance`] moves a
+    /// body over the step with its velocity at the end (the symplectic
+    /// Euler step), so the fluid's continuity sees the particles close in
+    /// on the walls and on each other as they will: with the velocity at
+    /// the start instead, the densities of a contact lag its closing and
+    /// opening by one step and a box thrown against a wall came back 2.7 %
+    /// faster than it hit.
+    pub fn step_poses(&self, dt: f64, gravity: [f64; 2], t: f64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+        let held = t + dt <= self.pause;
+        self.placed(|b| {
+            if held {
+                return ([0.0; 2], 0.0);
+            }
+            let on = |k: usize| if b.free[k] { 1.0 } else { 0.0 };
+            (
+                [
+                    on(0) * (b.vel[0] + dt * (b.force[0] / b.mass + gravity[0])),
+                    on(1) * (b.vel[1] + dt * (b.force[1] / b.mass + gravity[1])),
+                ],
+                on(2) * (b.omega + dt * b.torque / b.inertia),
+            )
+        })
+    }
+
+    /// Each floating particle at its body's pose, moving with the body's
+    /// velocity and angular velocity `motion(body)`.
+    fn placed(&self, motion: impl Fn(&Body) -> ([f64; 2], f64)) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+        let motions: Vec<([f64; 2], f64)> = self.bodies.iter().map(motion).collect();
         self.parts
             .iter()
             .map(|&(k, r0)| {
                 let b = &self.bodies[k];
+                let (v, w) = motions[k];
                 let r = rotated(b.angle, r0);
                 let x = [b.center[0] + r[0], b.center[1] + r[1]];
                 // omega about y: v = omega (z, -x) relative to the centre.
-                let v = [b.vel[0] + b.omega * r[1], b.vel[1] - b.omega * r[0]];
-                (x, v)
+                (x, [v[0] + w * r[1], v[1] - w * r[0]])
             })
             .unzip()
-    }
-
-    /// The velocities of the floating particles for the coming step of
-    /// about `dt` from time `t` (the last step's dt): each body's velocity
-    /// at the step's end as the last step's force and torque, with
-    /// `gravity`, predict it (v + dt a, omega + dt alpha; a fixed DOF and a
-    /// held body stay at rest). [`Self::advance`] moves a body over the
-    /// step with its velocity at the end (the symplectic Euler step), so
-    /// the fluid's continuity sees the particles close in on the walls and
-    /// on each other as they will: with the velocity at the start instead,
-    /// the densities of a contact lag its closing and opening by one step
-    /// and a box thrown against a wall came back 2.7 % faster than it hit.
-    pub fn step_velocities(&self, dt: f64, gravity: [f64; 2], t: f64) -> Vec<[f64; 2]> {
-        let held = t + dt <= self.pause;
-        let ahead: Vec<([f64; 2], f64)> = self
-            .bodies
-            .iter()
-            .map(|b| {
-                if held {
-                    return ([0.0; 2], 0.0);
-                }
-                let on = |k: usize| if b.free[k] { 1.0 } else { 0.0 };
-                (
-                    [
-                        on(0) * (b.vel[0] + dt * (b.force[0] / b.mass + gravity[0])),
-                        on(1) * (b.vel[1] + dt * (b.force[1] / b.mass + gravity[1])),
-                    ],
-                    on(2) * (b.omega + dt * b.torque / b.inertia),
-                )
-            })
-            .collect();
-        self.parts
-            .iter()
-            .map(|&(k, r0)| {
-                let (v, w) = ahead[k];
-                let r = rotated(self.bodies[k].angle, r0);
-                [v[0] + w * r[1], v[1] - w * r[0]]
-            })
-            .collect()
     }
 
     /// Advances every body by `dt` from the fluid's impulse on each

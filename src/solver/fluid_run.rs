@@ -903,9 +903,9 @@ pub fn run_fluid(
                     }
                     None => (Vec::new(), Vec::new()),
                 };
-                let (fp, fv) = floating.as_ref().map_or((Vec::new(), Vec::new()), |fb| {
-                    (fb.poses().0, fb.step_velocities(b.last_dt(), case.gravity, t))
-                });
+                let (fp, fv) = floating
+                    .as_ref()
+                    .map_or((Vec::new(), Vec::new()), |fb| fb.step_poses(b.last_dt(), case.gravity, t));
                 if let Some(fb) = &floating {
                     fb.check_contact(&fp, &walls_at, t)?;
                     check_body_inside(&fp, r.domain, t, fb)?;
