@@ -1407,14 +1407,19 @@ fn bad_motion() {
         &["the moving walls of mk 10 leave the domain", "at t = ", "enlarge pointmin/pointmax"],
     );
     assert!(!d.join("out/Run.summary").exists(), "no Run.summary for a run that did not start");
-    // A fluid-less case, and a coupled one, refuse <motion>.
+    // A fluid-less case refuses <motion>; a coupled one moves boundary
+    // groups, not the solid.
     let solid = edit("</casedef>", &format!("<motion>{good}</motion>\n    </casedef>"));
     let (_, _, line) = gencase_fails("motion/no_fluid", "bad.xml", &solid, &[]);
     assert_says(&line, &["<motion>", "the geometry draws no fluid"]);
     let boxc = include_str!("../xml_cases/fsi_momentum/Box_Def.xml");
-    let text = boxc.replacen("</casedef>", &format!("<motion>{good}</motion>\n    </casedef>"), 1);
+    let text = boxc.replacen(
+        "</casedef>",
+        &format!("<motion>{}</motion>\n    </casedef>", good.replace(r#"ref="0""#, r#"ref="1""#)),
+        1,
+    );
     let (_, _, line) = gencase_fails("motion/coupled", "bad.xml", &text, &[]);
-    assert_says(&line, &["<motion>", "with an LPM solid"]);
+    assert_says(&line, &["<objreal>", "ref = 1 is an LPM solid", "<boundaries>"]);
 }
 
 /// Bad periodic boundaries (DualSPHysics' `XPeriodicInc*` / `ZPeriodicInc*`

@@ -312,3 +312,102 @@ fn rahimi_cracked_plate_fails_completely_between_20_and_35_ms() {
     assert!((0.020..=0.035).contains(&t), "complete failure at {t} s");
     assert!(first <= t, "first failure {first} after the cut {t}");
 }
+
+/// Mean, minimum and maximum of column `col` of `rows` over `t0 <= t <= t1`.
+fn window(rows: &[Vec<f64>], col: usize, t0: f64, t1: f64) -> (f64, f64, f64) {
+    let v: Vec<f64> = rows.iter().filter(|r| (t0..=t1).contains(&r[0])).map(|r| r[col]).collect();
+    assert!(v.len() > 5, "{} rows in [{t0}, {t1}]", v.len());
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    (
+        mean,
+        v.iter().copied().fold(f64::INFINITY, f64::min),
+        v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    )
+}
+
+/// A `<motion>` wall in a coupled case (`xml_cases/piston_plate`): a piston
+/// squeezes 0.5 m of water 0.1 m deep into 0.4 m over an elastic plate in
+/// the floor. Mass conservation and hydrostatics give the plate's load,
+/// rho0 g h b with b = 0.12 m: 117.72 N/m before, 147.15 N/m after
+/// (h1 = 0.125 m), and the piston's 0.5 rho0 g h1² = 76.64 N/m. Measured
+/// (Dp = 5 mm): 118.2 N/m over 0.05-0.2 s (+0.4 %), 147.8 N/m over
+/// 1.8-2.1 s (+0.45 %) within ±0.3 %, the surface at 0.125 m, the piston
+/// 77.1 N/m (+0.6 %). The plate is at rest under the load (kinetic energy
+/// below 1e-8 J): with the dummies at the solid's velocity at the start of
+/// each fluid step instead of its mean velocity over the step, its
+/// thickness mode (2.7 kHz) grew to joules and the load swung by ±60 %.
+#[test]
+fn piston_squeezes_water_onto_an_elastic_floor_plate() {
+    let d = pipeline(
+        "xml_cases/piston_plate/PistonPlate_Def.xml",
+        "piston_plate",
+        &[("tmax", "2.1")],
+        &["--threads", "2"],
+    );
+    let (rho_g, b) = (1000.0 * 9.81, 0.12);
+    let h1 = 0.1 * 0.5 / 0.4;
+    let fsi = csv(&d.join("Fsi.csv"));
+    let fz = 10; // mk1 Fz [N/m]
+    let (before, ..) = window(&fsi, fz, 0.05, 0.2);
+    let (after, lo, hi) = window(&fsi, fz, 1.8, 2.1);
+    let gauges = csv(&d.join("Gauges.csv"));
+    let (surface, ..) = window(&gauges, 1, 1.8, 2.1);
+    let (piston, ..) = window(&gauges, 2, 1.8, 2.1);
+    let run = csv(&d.join("Run.csv"));
+    let kinetic = run.iter().filter(|r| r[0] >= 1.7).map(|r| r[3]).fold(0.0, f64::max);
+    println!(
+        "piston and plate: plate load {:.3} N/m before (analytic {:.3}), {:.3} N/m after ({:.3}..{:.3}; analytic {:.3}), surface {surface:.5} m ({h1}), piston {:.3} N/m ({:.3}), plate kinetic energy after the stroke up to {kinetic:.2e} J; {} s",
+        -before,
+        rho_g * 0.1 * b,
+        -after,
+        -hi,
+        -lo,
+        rho_g * h1 * b,
+        -piston,
+        0.5 * rho_g * h1 * h1,
+        summary_value(&d, "wall_s")
+    );
+    assert!((-before / (rho_g * 0.1 * b) - 1.0).abs() < 0.02, "load before the stroke {before}");
+    assert!((-after / (rho_g * h1 * b) - 1.0).abs() < 0.015, "load after the stroke {after}");
+    assert!(hi - lo < 0.01 * -after, "the plate's load swings: {lo}..{hi}");
+    assert!((surface - h1).abs() < 0.0025, "free surface {surface}");
+    assert!((-piston / (0.5 * rho_g * h1 * h1) - 1.0).abs() < 0.02, "piston force {piston}");
+    assert!(kinetic < 1e-6, "the plate vibrates: kinetic energy {kinetic} J");
+    assert_eq!(summary_value(&d, "fluid_excluded"), "0 domain 0 density 0 nonfinite 0");
+}
+
+/// The solid's pin-ball contact covers the fixed walls: a piston driven
+/// into a plate that sticks out of the floor by one particle stops the run
+/// when it comes within Dp of it, with a one-line diagnosis naming both
+/// groups, the time and the place, and the snapshots before it kept.
+#[test]
+fn a_piston_driven_into_the_solid_stops_the_run_with_a_diagnosis() {
+    let d = scratch("piston_into_plate");
+    let g = gencase(
+        "xml_cases/piston_plate/PistonPlate_Def.xml",
+        &d,
+        &[("rise", "0.005"), ("D", "0.3"), ("T", "0.5"), ("tmax", "0.8")],
+    );
+    assert!(g.status.success(), "{}", String::from_utf8_lossy(&g.stderr));
+    let s = solver(&d, &["--threads", "2"]);
+    let err = String::from_utf8_lossy(&s.stderr);
+    println!("{err}");
+    assert!(!s.status.success(), "the run must stop");
+    let line = err.lines().find(|l| l.contains("error")).expect("an error line");
+    assert!(
+        line.contains("the solid (mk 1) comes within") && line.contains("of the moving wall mk 20"),
+        "{line}"
+    );
+    assert!(line.contains("Last good fluid snapshot"), "{line}");
+    // The piston's front reaches the plate's raised edge (x = 0.24 m) at
+    // about 0.2 + 0.5 acos(1 - 2 0.24 / 0.3) / pi = 0.55 s.
+    let t: f64 = line
+        .split("at t = ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|x| x.parse().ok())
+        .expect("a time");
+    assert!((0.5..0.6).contains(&t), "stopped at {t} s");
+    assert!(!d.join("Run.summary").exists(), "no summary for a stopped run");
+    assert!(d.join("vtk").join("PartFluid_0005.vtu").exists(), "snapshots before the stop");
+}

@@ -433,3 +433,43 @@ fn floating_collision_on_the_gpu_matches_the_cpu() {
     assert!(dw < 1e-4, "angular velocities differ by {dw:e}");
     assert!(drift < 1e-5, "GPU momentum drift {drift:e}");
 }
+
+/// A `<motion>` wall in a coupled case on the GPU against the CPU: the
+/// piston of `xml_cases/piston_plate` at dp = 0.01 m pushes 1 cm in 0.1 s (0.2 s run)
+/// from the start, squeezing the water over the elastic floor plate (the
+/// host places the piston's particles before the solid's dummies at every
+/// synchronisation). The same fluid steps; the fluid's force on the plate
+/// (Fsi.csv) and on the piston (Gauges.csv) at every row after 10 ms
+/// within 1e-3 of the CPU's.
+#[test]
+fn coupled_piston_on_the_gpu_matches_the_cpu() {
+    if skip() {
+        return;
+    }
+    let case = "xml_cases/piston_plate/PistonPlate_Def.xml";
+    let vars = [("dp", "0.01"), ("wait", "0"), ("T", "0.1"), ("D", "0.01"), ("tmax", "0.2")];
+    let cpu = pipeline(case, "piston_plate_gpu_case_cpu", &vars, &["--backend", "cpu"]);
+    let gpu = pipeline(case, "piston_plate_gpu_case_gpu", &vars, &["--backend", "gpu"]);
+    let steps = |d: &Path| -> i64 { summary_value(d, "fluid_steps").parse().unwrap() };
+    let (sc, sg) = (steps(&cpu), steps(&gpu));
+    let worst = |file: &str, col: usize| {
+        let (c, g) = (csv(&cpu.join(file)), csv(&gpu.join(file)));
+        assert!(c.len() > 10 && c.len() == g.len(), "{file}: {} and {} rows", c.len(), g.len());
+        let scale = c.iter().map(|r| r[col].abs()).fold(0.0, f64::max);
+        c.iter()
+            .zip(&g)
+            .filter(|(a, _)| a[0] > 0.01)
+            .map(|(a, b)| {
+                assert!((a[0] - b[0]).abs() < 1e-9, "{file}: times {} and {}", a[0], b[0]);
+                (a[col] - b[col]).abs() / scale
+            })
+            .fold(0.0, f64::max)
+    };
+    let (plate, piston) = (worst("Fsi.csv", 10), worst("Gauges.csv", 2));
+    println!("coupled piston, dp = 0.01 m, 0.2 s: {sc} CPU and {sg} GPU fluid steps; worst difference after 10 ms: plate load {plate:.2e}, piston force {piston:.2e}");
+    assert!((sc - sg).abs() <= 1, "fluid steps {sc} vs {sg}");
+    assert!(
+        plate < 1e-3 && piston < 1e-3,
+        "GPU forces off the CPU's: plate {plate:.2e}, piston {piston:.2e}"
+    );
+}

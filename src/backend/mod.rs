@@ -203,6 +203,14 @@ pub trait SolidBackend {
         let r = self.raw_state();
         (r.u, r.v)
     }
+    /// [`Self::motion`] and the acceleration of the last force stage (bonds,
+    /// loads, gravity, contacts; without the external forces of
+    /// [`Self::set_external_forces`]) \[m/s²\]: the coupling predicts the
+    /// solid's motion over a fluid step from them.
+    fn motion_acc(&mut self) -> (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<[f64; 2]>) {
+        let r = self.raw_state();
+        (r.u, r.v, r.acc)
+    }
     /// External force on every particle \[N\] that the integrate stage adds
     /// to the accelerations of the last force stage (v += kick (a + f / m)):
     /// the hydrodynamic forces of the coupling, held until the next call.

@@ -479,7 +479,7 @@ fn pose_at_rest(mut p: Pose) -> Pose {
 
 /// Reads `<motion>` (a child of `<casedef>`): `bound_mks` are the groups of
 /// `<setmkbound>` in the geometry, `fluid_mks` those of `<setmkfluid>`.
-pub(super) fn parse_motion(cx: &Ctx, m: &Element, bound_mks: &[u32], fluid_mks: &[u32]) -> R<Vec<MotionObject>> {
+pub(super) fn parse_motion(cx: &Ctx, m: &Element, bound_mks: &[u32], fluid_mks: &[u32], solid_mks: &[u32]) -> R<Vec<MotionObject>> {
     cx.check(m, &[], &["objreal", "obj"])?;
     let mut out: Vec<MotionObject> = Vec::new();
     for o in &m.children {
@@ -526,6 +526,8 @@ pub(super) fn parse_motion(cx: &Ctx, m: &Element, bound_mks: &[u32], fluid_mks: 
         if !bound_mks.contains(&mk) {
             let what = if fluid_mks.contains(&mk) {
                 "is a fluid group: only boundary groups (<setmkbound>) move"
+            } else if solid_mks.contains(&mk) {
+                "is an LPM solid (<setmksolid>): the solid moves by its bonds, loads and <boundaries>; <motion> moves boundary groups (<setmkbound>)"
             } else {
                 "is not a boundary group of the geometry (<setmkbound mk>)"
             };

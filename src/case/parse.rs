@@ -1097,14 +1097,17 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         }
         let mut motion = match cx.one_child(casedef, "motion")? {
             None => Vec::new(),
+            // With an LPM solid too: the moving walls precede the solid's
+            // dummies in the fluid (solver::coupling).
             Some(m) => {
-                if !no_solid {
-                    return Err(cx.err(
-                        m,
-                        "<motion> with an LPM solid: moving boundaries are offered in fluid-only cases (the solid's particles are the fluid's moving boundary in a coupled case)".into(),
-                    ));
-                }
-                super::motion::parse_motion(&cx, m, &bound_mks, &fluid_mks)?
+                let solid_mks: Vec<u32> = commands
+                    .iter()
+                    .filter_map(|c| match c {
+                        Command::SetMkSolid { mk } => Some(*mk),
+                        _ => None,
+                    })
+                    .collect();
+                super::motion::parse_motion(&cx, m, &bound_mks, &fluid_mks, &solid_mks)?
             }
         };
         super::motion::apply_paddles(&cx, &mut motion, &paddles)?;

@@ -17,6 +17,18 @@ pub struct SiteParticles {
 }
 
 impl SiteParticles {
+    /// The particles whose group `keep` accepts, in order (the fixed walls
+    /// of a case with `<motion>` walls).
+    pub fn of_groups(&self, keep: impl Fn(u32) -> bool) -> Self {
+        let mut out = Self::default();
+        for i in (0..self.len()).filter(|&i| keep(self.mk[i])) {
+            out.pos.push(self.pos[i]);
+            out.cell.push(self.cell[i]);
+            out.mk.push(self.mk[i]);
+        }
+        out
+    }
+
     /// Number of particles.
     pub fn len(&self) -> usize {
         self.pos.len()

@@ -13,7 +13,14 @@
 //! end exactly at (s + 1) dt_s. The fluid's impulse J on each solid particle
 //! over that interval becomes the constant force J / (N dt_s) of the solid's
 //! next N steps, applied in the integrate stage (the half kick that opens
-//! step s and the one that closes step s + N - 1 included).
+//! step s and the one that closes step s + N - 1 included). Over the fluid
+//! step the dummies move at the solid's predicted mean velocity
+//! v + a span / 2 (see [`Coupling::sync`]).
+//!
+//! Moving walls. A case's `<motion>` walls are dummies too, before the
+//! solid's; every synchronisation places them from their motion. A solid
+//! particle closing in on one within Dp stops the run: the solid's pin-ball
+//! contact covers the fixed walls only.
 //!
 //! Momentum. With the symplectic step the solid receives exactly the
 //! impulse the fluid gave up: fluid plus solid conserve momentum to
@@ -38,7 +45,7 @@
 //! solid's external forces; a row of `Fsi.csv` reads a GPU fluid's
 //! velocities and flags, a gauge row or a snapshot its full state.
 
-use super::fluid_run::{build, log_fluid, resolve, FluidOutputs, FluidResolved};
+use super::fluid_run::{build, log_fluid, resolve, FluidOutputs, FluidResolved, MovingWalls};
 use crate::backend::cpu_fluid::CpuFluid;
 use crate::backend::fluid::{CoupledFluid, FluidState};
 use crate::backend::SolidBackend;
@@ -85,6 +92,22 @@ pub struct Coupling<F: CoupledFluid = CpuFluid> {
     steps0: u64,
     /// The fluid takes the Verlet step (at most one solid step per fluid step).
     verlet: bool,
+    /// The walls that follow a `<motion>` (None without): the fluid's
+    /// dummies before the solid's, placed from their motion at every
+    /// synchronisation.
+    moving: Option<MovingWalls>,
+    /// mDBC: the moving walls' ghost-node vectors at the start (None where
+    /// they have none), turned with their walls.
+    moving_normals: Option<Vec<[f64; 2]>>,
+    /// Index of the first moving wall among the fluid's particles.
+    first_moving: usize,
+    /// Group (mk) of each solid particle.
+    solid_mk: Vec<u32>,
+    /// Lattice spacing \[m\].
+    dp: f64,
+    /// The components of each solid particle that its constraints
+    /// prescribe (fixed or driven): their motion is not predicted.
+    held: Vec<[bool; 2]>,
 }
 
 impl Coupling<CpuFluid> {
@@ -119,6 +142,11 @@ impl<F: CoupledFluid> Coupling<F> {
             None => None,
         };
         log_fluid(case, f, all, &r);
+        let moving = MovingWalls::start(case, f, all, &r)?;
+        let n_moving = moving.as_ref().map_or(0, |m| m.len());
+        // The moving walls follow the fixed ones (gen::fill), the solid's
+        // dummies follow the walls (fluid_run::build).
+        let first_moving = all.fluid.len() + all.walls.len() - n_moving;
         let p = &all.solid;
         let thickness: Vec<f64> = p.material.iter().map(|&m| case.materials[m as usize].thickness).collect();
         let consts: Vec<_> = case.materials.iter().map(|m| m.lattice_constants(p.dp)).collect();
@@ -140,9 +168,14 @@ impl<F: CoupledFluid> Coupling<F> {
         }
         let [next_sync, syncs, max_substeps] = state.map(|s| s.0.coupling).unwrap_or([0; 3]);
         let mut outputs = FluidOutputs::new(case, f, all, out, state)?;
+        let mut moving_normals = None;
         if f.options.mdbc.is_some() {
-            // The fixed walls' ghost nodes (`Ghost` in the snapshots).
-            outputs.set_ghosts(super::fluid_run::ghost_vectors(f, all, r.h, case.dp));
+            // The walls' ghost nodes (`Ghost` in the snapshots); those of
+            // the moving walls turn with them.
+            let g = super::fluid_run::ghost_vectors(f, all, r.h, case.dp);
+            let n0 = &g[first_moving..first_moving + n_moving];
+            moving_normals = n0.iter().any(|n| *n != [0.0; 2]).then(|| n0.to_vec());
+            outputs.set_ghosts(g);
         }
         Ok(Self {
             outputs,
@@ -165,6 +198,12 @@ impl<F: CoupledFluid> Coupling<F> {
             syncs,
             max_substeps,
             verlet: matches!(f.options.integrator, crate::stages::sph::Integrator::Verlet { .. }),
+            moving,
+            moving_normals,
+            first_moving,
+            solid_mk: p.mk.clone(),
+            dp: case.dp,
+            held: vec![[false; 2]; p.len()],
         })
     }
 
@@ -206,6 +245,18 @@ impl<F: CoupledFluid> Coupling<F> {
         }
     }
 
+    /// The solid's constraints: the components they prescribe keep their
+    /// velocity over a fluid step (see [`Self::sync`]).
+    pub fn set_constraints(&mut self, bc: &super::boundary::BoundarySetup) {
+        if bc.constraint_group.is_empty() {
+            return;
+        }
+        for (h, &g) in self.held.iter_mut().zip(&bc.constraint_group) {
+            let c = bc.constraint_groups[g as usize];
+            *h = [c[0].is_some(), c[1].is_some()];
+        }
+    }
+
     /// True when step `step` synchronises solid and fluid.
     pub fn due(&self, step: u64) -> bool {
         step == self.next_sync
@@ -217,7 +268,7 @@ impl<F: CoupledFluid> Coupling<F> {
     /// solid, advances the fluid by N dt_s (N at most `max_n`) and sets the
     /// hydrodynamic forces of the solid's next N steps.
     pub fn sync<B: SolidBackend>(&mut self, solid: &mut B, step: u64, max_n: u64) -> Result<(), String> {
-        let (u, v) = solid.motion();
+        let (u, v, acc) = solid.motion_acc();
         if self.fluid.time() >= self.next_row - 1e-9 * self.dt {
             self.fsi_row(&v)?;
             while self.row_interval > 0.0 && self.next_row <= self.fluid.time() + 1e-9 * self.dt {
@@ -225,7 +276,27 @@ impl<F: CoupledFluid> Coupling<F> {
             }
         }
         let pos: Vec<[f64; 2]> = self.x0.iter().zip(&u).map(|(x, d)| [x[0] + d[0], x[1] + d[1]]).collect();
-        self.fluid.set_solid_motion(&pos, &v)?;
+        // The dummies move over the fluid step as the solid will: at its
+        // mean velocity v + a span / 2, a its acceleration now (the last
+        // force stage's plus the fluid's force of the last interval), span
+        // the last interval's length (the next one's is not known yet).
+        // At the solid's velocity now, their densities (continuity) would
+        // lag its motion, and the lag feeds energy into the solid's
+        // fast modes: a plate under water would vibrate ever more
+        // (docs/VALIDATION.md, "Moving walls in coupled cases").
+        let half = 0.5 * self.fluid.last_dt().max(self.dt);
+        let vel: Vec<[f64; 2]> = (0..v.len())
+            .map(|i| {
+                let mut w = v[i];
+                for d in 0..2 {
+                    if !self.held[i][d] {
+                        w[d] += half * (acc[i][d] + self.forces[i][d] / self.mass[i]);
+                    }
+                }
+                w
+            })
+            .collect();
+        let n_moving = self.place_dummies(pos, &vel, step)?;
         let dt_s = self.dt;
         let max_n = max_n.max(1);
         let mut n = 1u64;
@@ -262,7 +333,8 @@ impl<F: CoupledFluid> Coupling<F> {
         self.fluid.set_time(t_end);
         let imp = self.fluid.take_impulse()?;
         let span = n as f64 * dt_s;
-        for ((f, j), t) in self.forces.iter_mut().zip(&imp).zip(&self.thickness) {
+        // The moving walls' impulse is the motion's work, not the solid's.
+        for ((f, j), t) in self.forces.iter_mut().zip(&imp[n_moving..]).zip(&self.thickness) {
             *f = [j[0] * t / span, j[1] * t / span];
         }
         solid.set_external_forces(&self.forces)?;
@@ -277,6 +349,35 @@ impl<F: CoupledFluid> Coupling<F> {
             self.outputs.gauges(&view, false)?;
         }
         Ok(())
+    }
+
+    /// Places the fluid's dummies: the moving walls where their motion has
+    /// them at the fluid's time (checked against the domain and the solid)
+    /// and the solid's particles at `pos` with velocities `v`; returns the
+    /// number of moving wall particles (the first dummies).
+    fn place_dummies(&mut self, pos: Vec<[f64; 2]>, v: &[[f64; 2]], step: u64) -> Result<usize, String> {
+        let Some(m) = &mut self.moving else {
+            self.fluid.set_solid_motion(&pos, v)?;
+            return Ok(0);
+        };
+        let t = self.fluid.time();
+        let (mut p, mut w) = m.at(t);
+        let (last_good, steps) = (self.outputs.last_good(), self.fluid.steps());
+        let fail = |e: String| {
+            format!("health check failed at fluid step {steps} (solid step {step}): {e}. Last good fluid snapshot: {last_good}")
+        };
+        m.check_inside(&p, self.resolved.domain, t).map_err(fail)?;
+        solid_clear_of_moving_walls(&|k| m.mk_of(k), &p, &w, &pos, v, &self.solid_mk, self.dp, t).map_err(fail)?;
+        let n_moving = p.len();
+        if let Some(n0) = &self.moving_normals {
+            let mut g: Vec<[f64; 2]> = n0.iter().enumerate().map(|(k, &n)| m.turn(k, n)).collect();
+            g.resize(n_moving + pos.len(), [0.0; 2]);
+            self.fluid.set_solid_normals(&g)?;
+        }
+        p.extend(pos);
+        w.extend_from_slice(v);
+        self.fluid.set_solid_motion(&p, &w)?;
+        Ok(n_moving)
     }
 
     /// A row of `Fsi.csv`: momenta of fluid and solid (per metre of depth)
@@ -317,6 +418,11 @@ impl<F: CoupledFluid> Coupling<F> {
     /// the same read of the state (the fluid is then at the solid's time and
     /// owes it no impulse).
     pub fn output(&mut self, wall_time: f64) -> Result<FluidLoop, String> {
+        if let (Some(m), Some(n0)) = (&mut self.moving, &self.moving_normals) {
+            m.turn_to(self.fluid.time());
+            let g: Vec<[f64; 2]> = n0.iter().enumerate().map(|(k, &n)| m.turn(k, n)).collect();
+            self.outputs.set_moving_ghosts(self.first_moving, &g);
+        }
         let view = self.fluid.view();
         self.outputs.gauges(&view, true)?;
         // The solid's output line gives the progress.
@@ -373,5 +479,118 @@ impl<F: CoupledFluid> Coupling<F> {
             ex[1],
             ex[2]
         )
+    }
+}
+
+/// `Err` when a particle of the solid (at `solid_pos`, velocities
+/// `solid_vel`, groups `solid_mk`) is closer than `dp` to a particle of the
+/// moving walls (at `wall_pos`, velocities `wall_vel`, groups `wall_mk`, at
+/// time `t`) and
+/// approaching it: there the pin-ball contact of paper Eq. 26-29 would act,
+/// and it covers the fixed walls only (the solid's dummies do not interact
+/// with the walls in the fluid's pairs either), so the solid would pass
+/// into the moving wall unseen. The walls are binned in cells of `dp`;
+/// only the solid's particles in their bounding box are looked at.
+#[allow(clippy::too_many_arguments)]
+fn solid_clear_of_moving_walls(
+    wall_mk: &dyn Fn(usize) -> u32,
+    wall_pos: &[[f64; 2]],
+    wall_vel: &[[f64; 2]],
+    solid_pos: &[[f64; 2]],
+    solid_vel: &[[f64; 2]],
+    solid_mk: &[u32],
+    dp: f64,
+    t: f64,
+) -> Result<(), String> {
+    if wall_pos.is_empty() {
+        return Ok(());
+    }
+    let cell = |x: [f64; 2]| ((x[0] / dp).floor() as i64, (x[1] / dp).floor() as i64);
+    let mut bins: std::collections::HashMap<(i64, i64), Vec<usize>> = std::collections::HashMap::new();
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for (k, x) in wall_pos.iter().enumerate() {
+        bins.entry(cell(*x)).or_default().push(k);
+        for d in 0..2 {
+            lo[d] = lo[d].min(x[d] - dp);
+            hi[d] = hi[d].max(x[d] + dp);
+        }
+    }
+    for (i, x) in solid_pos.iter().enumerate() {
+        if !(x[0] > lo[0] && x[0] < hi[0] && x[1] > lo[1] && x[1] < hi[1]) {
+            continue;
+        }
+        let (cx, cz) = cell(*x);
+        for dz in -1..=1 {
+            for dx in -1..=1 {
+                for &k in bins.get(&(cx + dx, cz + dz)).map_or(&[][..], |b| b.as_slice()) {
+                    let d = [x[0] - wall_pos[k][0], x[1] - wall_pos[k][1]];
+                    let dist = d[0].hypot(d[1]);
+                    // Lattice neighbours sit at dp: only a closer approach counts.
+                    if dist >= dp * (1.0 - 1e-6) {
+                        continue;
+                    }
+                    let rel = [solid_vel[i][0] - wall_vel[k][0], solid_vel[i][1] - wall_vel[k][1]];
+                    let closing = if dist > 0.0 {
+                        -(rel[0] * d[0] + rel[1] * d[1]) / dist
+                    } else {
+                        f64::INFINITY
+                    };
+                    if closing > 0.0 {
+                        return Err(format!(
+                            "the solid (mk {}) comes within {:.3} dp of the moving wall mk {} at t = {t:.6e} s, at ({:.6e}, {:.6e}) m, closing at {:.4e} m/s: the solid's pin-ball contact covers the fixed walls only, so it would pass into a <motion> wall; keep the solid clear of the moving walls",
+                            solid_mk[i],
+                            dist / dp,
+                            wall_mk(k),
+                            x[0],
+                            x[1],
+                            closing
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::solid_clear_of_moving_walls;
+
+    /// A solid particle and a moving wall particle (mk 20) `gap` apart
+    /// along x, the wall moving at `vw` and the solid at `vs`.
+    fn check(gap: f64, vw: f64, vs: f64) -> Result<(), String> {
+        let dp = 0.01;
+        solid_clear_of_moving_walls(
+            &|_| 20,
+            &[[0.105, 0.055]],
+            &[[vw, 0.0]],
+            &[[0.105 + gap, 0.055]],
+            &[[vs, 0.0]],
+            &[3],
+            dp,
+            0.5,
+        )
+    }
+
+    #[test]
+    fn a_solid_closing_in_on_a_moving_wall_stops_the_run_and_a_neighbour_at_dp_does_not() {
+        // Lattice neighbours at dp, at rest or sliding past: clear.
+        assert!(check(0.01, 0.0, 0.0).is_ok());
+        assert!(check(0.01, 1.0, 0.0).is_ok());
+        // Closer than dp but separating (the wall moves away): clear, as the
+        // pin-ball contact would give no force.
+        assert!(check(0.009, -1.0, 0.0).is_ok());
+        assert!(check(0.009, 0.0, 0.5).is_ok());
+        // Closer than dp and closing in, by the wall's motion or the solid's.
+        let e = check(0.009, 1.0, 0.0).unwrap_err();
+        assert!(
+            e.contains("solid (mk 3)") && e.contains("moving wall mk 20") && e.contains("0.900 dp"),
+            "{e}"
+        );
+        assert!(e.contains("t = 5.000000e-1 s") && e.contains("closing at 1.0000e0 m/s"), "{e}");
+        assert!(check(0.009, 0.0, -0.2).is_err());
+        // Far away: nothing to check.
+        assert!(check(0.5, 1.0, -1.0).is_ok());
     }
 }

@@ -739,7 +739,7 @@ pub fn run_fluid(
         fl.dyn_mut().restore(&r.state, r.counters)?;
     }
     log_fluid(case, f, all, &r);
-    let mut moving = MovingWalls::new(f, all, r.periodic);
+    let mut moving = MovingWalls::start(case, f, all, &r)?;
     let mut floating = super::floating::FloatingBodies::new(&f.floatings, all, case.dp, f.ft_pause, |mk| !f.moves(mk))?;
     // Which particle of the moving range floats (the rest follow <motion>).
     let floats: Vec<bool> = all
@@ -768,22 +768,6 @@ pub fn run_fluid(
                 } else {
                     String::new()
                 }
-            );
-        }
-    }
-    if let Some(m) = &mut moving {
-        // Before the run: the motion sampled over the run keeps the walls
-        // in the domain (each step checks it again), and its top speed.
-        let (v, mk) = m.survey(case.exec.time_max, r.domain)?;
-        log::info!(
-            "moving walls: {} particles of {} group(s), fastest {v:.4} m/s (mk {mk})",
-            m.len(),
-            f.motion.len()
-        );
-        if v > 0.1 * r.c0 {
-            log::warn!(
-                "moving walls: mk {mk} reaches {v:.3} m/s, above c0 / 10 = {:.3} m/s: the weakly compressible fluid needs c0 >= 10 |v_max| (raise coefsound or speedsound)",
-                0.1 * r.c0
             );
         }
     }
@@ -1090,9 +1074,37 @@ impl MovingWalls {
         })
     }
 
+    /// [`Self::new`] for a run: the motion sampled over the run must keep
+    /// the walls in the domain (each step checks it again); logs the
+    /// moving particles and their top speed, and warns when it exceeds
+    /// c0 / 10.
+    pub fn start(case: &Case, f: &FluidSetup, all: &CaseParticles, r: &FluidResolved) -> Result<Option<Self>, String> {
+        let Some(mut m) = Self::new(f, all, r.periodic) else {
+            return Ok(None);
+        };
+        let (v, mk) = m.survey(case.exec.time_max, r.domain)?;
+        log::info!(
+            "moving walls: {} particles of {} group(s), fastest {v:.4} m/s (mk {mk})",
+            m.len(),
+            f.motion.len()
+        );
+        if v > 0.1 * r.c0 {
+            log::warn!(
+                "moving walls: mk {mk} reaches {v:.3} m/s, above c0 / 10 = {:.3} m/s: the weakly compressible fluid needs c0 >= 10 |v_max| (raise coefsound or speedsound)",
+                0.1 * r.c0
+            );
+        }
+        Ok(Some(m))
+    }
+
     /// Number of moving particles.
     pub fn len(&self) -> usize {
         self.parts.len()
+    }
+
+    /// The group (mk) of moving particle `k`.
+    pub fn mk_of(&self, k: usize) -> u32 {
+        self.objects[self.parts[k].0].mk
     }
 
     /// True without moving particles (a group that draws none).

@@ -171,7 +171,18 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
     }
     let case = case;
     let all = crate::io::particle_file::read(&part_path).map_err(|e| e.to_string())?;
-    let (particles, walls) = (&all.solid, &all.walls);
+    let particles = &all.solid;
+    // The solid's contact walls: the fixed ones. Walls that
+    // follow a <motion> are the fluid's (PartFluid), and the coupling stops
+    // a run whose solid reaches them (solver::coupling).
+    let fixed_walls;
+    let walls = match &case.fluid {
+        Some(f) if !f.motion.is_empty() => {
+            fixed_walls = all.walls.of_groups(|mk| !f.moves(mk));
+            &fixed_walls
+        }
+        _ => &all.walls,
+    };
     if let Some(r) = &case.resolved {
         if r.particles != particles.len() || r.bonds != particles.intact_bond_count() {
             return Err(format!(
@@ -217,8 +228,8 @@ pub fn run_case(opts: &RunOptions) -> Result<RunSummary, String> {
         return Err(format!("{}: fluid particles but no fluid in the case", part_path.display()));
     }
     // The walls are static: one file for ParaView beside the run's outputs.
-    if !walls.is_empty() && std::fs::canonicalize(&opts.out_dir).ok() != std::fs::canonicalize(&opts.case_dir).ok() {
-        crate::gen::summary::write_sites_vtu(&opts.out_dir.join("Walls.vtu"), walls)?;
+    if !all.walls.is_empty() && std::fs::canonicalize(&opts.out_dir).ok() != std::fs::canonicalize(&opts.case_dir).ok() {
+        crate::gen::summary::write_sites_vtu(&opts.out_dir.join("Walls.vtu"), &all.walls)?;
     }
     let coupled = match (&case.fluid, all.fluid.is_empty(), particles.is_empty()) {
         (Some(f), false, true) => return pool.install(|| super::fluid_run::run_fluid(&case, f, &all, opts, threads, resume)),
@@ -417,6 +428,7 @@ fn run_with<B: SolidBackend, F: CoupledFluid>(
             dt = fitted;
         }
         c.set_solid_dt(dt);
+        c.set_constraints(bc);
     }
     let c_max = used_materials(case).map(|m| m.c_longitudinal()).fold(0.0, f64::max);
     log::info!(

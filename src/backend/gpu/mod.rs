@@ -869,6 +869,11 @@ impl SolidBackend for GpuSolid {
         (vec2s(&b[0]), vec2s(&b[1]))
     }
 
+    fn motion_acc(&mut self) -> (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<[f64; 2]>) {
+        let b = self.read(&[binding::U, binding::V, binding::ACC]);
+        (vec2s(&b[0]), vec2s(&b[1]), vec2s(&b[2]))
+    }
+
     /// The forces become accelerations f / m (f32) in a per-particle buffer
     /// that the integrate kernel adds; the buffer and that kernel's variant
     /// are built on the first call (coupled cases only).
