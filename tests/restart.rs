@@ -217,6 +217,26 @@ fn restart_continues_a_moving_boundary_run_bit_for_bit() {
     cpu_continues_bit_for_bit("xml_cases/wavemaker/Wavemaker_Def.xml", "restart_motion", &[], "0.25", "0.5");
 }
 
+/// A coupled run with a `<motion>` wall (xml_cases/piston_plate at
+/// dp = 0.01 m, the piston's stroke of 1 cm over 0.2 s from the start)
+/// continues bit for bit across a stop in the middle of the stroke: the
+/// piston from its motion law, the solid's dummies' predicted velocity from
+/// the restored fluid step and forces.
+#[test]
+fn restart_continues_a_coupled_moving_wall_run_bit_for_bit() {
+    let (a, b) = straight_and_restarted(
+        "xml_cases/piston_plate/PistonPlate_Def.xml",
+        "restart_fsi_motion",
+        &[("dp", "0.01"), ("wait", "0"), ("T", "0.2"), ("D", "0.01")],
+        &["--backend", "cpu", "--threads", "1"],
+        "0.1",
+        "0.2",
+        leftovers,
+    );
+    assert_same_outputs(&a, &b);
+    assert!(csv(&b.join("Fsi.csv")).len() > 15, "Fsi.csv rows expected every 10 ms");
+}
+
 #[test]
 fn restart_keeps_the_rows_of_gauges_with_intervals_of_their_own() {
     // DamBreakDS_Def.xml: one gauge at every output (10 ms), one every 5 ms

@@ -39,7 +39,8 @@
 //!
 //! Backends. The fluid is any [`CoupledFluid`] (`CpuFluid` in f64 or
 //! `GpuFluid` in f32) and the solid any [`SolidBackend`] with external
-//! forces. Per synchronisation the host reads the solid's u and v, writes
+//! forces. Per synchronisation the host reads the solid's u, v and
+//! acceleration, writes
 //! the dummies' positions and velocities, reads the fluid's variable dt once
 //! per fluid step and the impulse on the dummies once, and writes the
 //! solid's external forces; a row of `Fsi.csv` reads a GPU fluid's
