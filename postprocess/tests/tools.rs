@@ -760,22 +760,24 @@ fn plot_draws_every_probe_with_reference_points() {
     assert!(err.contains("line 2") && err.contains("'abc' is not a number"), "{err}");
 }
 
-/// Case G (the elastic gate with fracture, paper 3.4.1) at Dp = 5/3 mm (the
-/// gate three particles thick), for 0.25 s: the water bends the gate until
-/// its root breaks (Rankine, 0.52 MPa) and the gate falls onto the floor. Two
-/// times of the case's own `<validation>`, measured by the code `lpmsph-study`
-/// uses, must be within 25 % of the paper's: the root breaks (the paper's tip
-/// speeds up at 0.1 s) and the tip reaches the floor (0.16 s). Not asserted,
-/// because not met (docs/VALIDATION.md): at this resolution the dry-face
-/// particle of the root, in compression, never fails, so the gate falls
-/// hinged on it instead of detaching (0.12 s) and does not slide (stop
-/// 0.26 s). No particle of the gate may sink into the floor (solid-wall
+/// Case G (the elastic gate with fracture, paper 3.4.1) at Dp = 1.25 mm
+/// (the gate four particles thick), for 0.25 s: the water bends the gate
+/// until its root breaks (Rankine, 0.52 MPa), the gate comes off its clamp
+/// and falls onto the floor. Three times of the case's own `<validation>`,
+/// measured by the code `lpmsph-study` uses, must be within 25 % of the
+/// paper's: the root breaks (the paper's tip speeds up at 0.1 s), the gate
+/// is detached (0.12 s) and its tip reaches the floor (0.16 s). Measured
+/// (docs/VALIDATION.md): 0.0911 s, 0.095 s and 0.183 s. The stop (0.26 s)
+/// is met at Dp = 1 mm only (at 1.25 mm the flow carries the lying gate
+/// on), which is 27 minutes of CPU: the case's `<validation>` reports it.
+/// Coarser gates do not break: at 5/3 mm the root's wet face peaks at
+/// 0.508 MPa. No particle of the gate may sink into the floor (solid-wall
 /// pin-ball contact under the water's load).
 #[test]
 fn case_g_gate_breaks_off_and_falls_onto_the_floor_on_the_paper_timeline() {
     let dir = scratch("case_g");
     let case_file = workspace().join("xml_cases/G_elastic_gate/GateBreak_Def.xml");
-    pipeline(&case_file, &dir, &["dp=1.6666666666666667e-3", "tmax=0.25"]);
+    pipeline(&case_file, &dir, &["dp=1.25e-3", "tmax=0.25"]);
     let case = lpmsph::case::read_case(&dir.join("case.xml"), &[]).unwrap();
     let measured = lpmsph_postprocess::study::measure_all(&case.references, &dir, &dir);
     let summary = std::fs::read_to_string(dir.join("Run.summary")).unwrap();
@@ -783,7 +785,7 @@ fn case_g_gate_breaks_off_and_falls_onto_the_floor_on_the_paper_timeline() {
     for (r, m) in case.references.iter().zip(&measured) {
         match m {
             Ok(m) => println!(
-                "case G (Dp = 5/3 mm, 0.25 s): {} at {:.3} s, paper {:.3} s ({:+.1} %); {wall}",
+                "case G (Dp = 1.25 mm, 0.25 s): {} at {:.3} s, paper {:.3} s ({:+.1} %); {wall}",
                 r.name,
                 m.value,
                 m.target,
@@ -792,7 +794,7 @@ fn case_g_gate_breaks_off_and_falls_onto_the_floor_on_the_paper_timeline() {
             Err(e) => println!("case G: {}: {e}", r.name),
         }
     }
-    for name in ["root breaks", "floor contact"] {
+    for name in ["root breaks", "detached", "floor contact"] {
         let k = case.references.iter().position(|r| r.name == name).expect(name);
         let m = measured[k].as_ref().unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(m.error.abs() <= 0.25, "{name}: {} s against {} s", m.value, m.target);
