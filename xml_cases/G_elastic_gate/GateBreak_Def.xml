@@ -25,7 +25,7 @@
 <case name="GateBreak">
     <casedef>
         <vars>
-            <var name="dp" value="1.25e-3" units_comment="m" comment="the test runs 2.5e-3" />
+            <var name="dp" value="1.25e-3" units_comment="m" comment="the test runs 1.25e-3 for 0.25 s" />
             <var name="step" value="2" comment="StepAlgorithm: 2 symplectic (fluid plus solid momentum to rounding), 1 Verlet (VerletSteps 40: one interaction a step, each fluid step at most one solid step, momentum conserved only between Euler steps; docs/VALIDATION.md, Verlet in coupled cases)" />
             <var name="tmax" value="0.4" units_comment="s" />
         </vars>
