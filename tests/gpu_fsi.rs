@@ -232,7 +232,8 @@ fn solid_external_forces_match() {
         s.bond_sums();
         s.bond_force(&fi);
         s.integrate(&ii);
-        s.motion()
+        let (u, v, _) = s.motion_acc();
+        (u, v)
     };
     let mut cpu = CpuSolid::<f32>::new(&case, &p, &walls, &bc, 1);
     let mut gs = GpuSolid::new(ctx.clone(), &case, &p, &walls, &bc).expect("GPU solid");
@@ -245,7 +246,12 @@ fn solid_external_forces_match() {
         "the integrate kernel is replaced, not added"
     );
     let raw = gs.raw_state();
-    assert_eq!((raw.u.clone(), raw.v.clone()), (ug.clone(), vg.clone()), "motion() reads u and v");
+    assert_eq!(
+        (raw.u.clone(), raw.v.clone()),
+        (ug.clone(), vg.clone()),
+        "motion_acc() reads u and v"
+    );
+    assert_eq!(gs.motion_acc().2, raw.acc, "motion_acc() reads the acceleration");
     let mut plain = GpuSolid::new(ctx, &case, &p, &walls, &bc).expect("GPU solid");
     let (_, vn) = run(&mut plain, false);
     // Velocity changes dv = v - v0 (u changes are drift dv, the same check).

@@ -566,11 +566,6 @@ impl<R: Real> SolidBackend for CpuSolid<R> {
         Ok(())
     }
 
-    fn motion(&mut self) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
-        let f = |a: &Vec<[R; 2]>| a.iter().map(|x| [x[0].to_f64(), x[1].to_f64()]).collect();
-        (f(&self.u), f(&self.v))
-    }
-
     fn motion_acc(&mut self) -> (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<[f64; 2]>) {
         let f = |a: &Vec<[R; 2]>| a.iter().map(|x| [x[0].to_f64(), x[1].to_f64()]).collect();
         (f(&self.u), f(&self.v), f(&self.acc))

@@ -197,16 +197,11 @@ pub trait SolidBackend {
     /// Puts back the state of [`Self::checkpoint`]; `Err` when its particle
     /// count is not this backend's.
     fn restore(&mut self, c: &SolidCheckpoint) -> Result<(), String>;
-    /// Displacement and velocity of every particle, in f64 (the coupling
-    /// reads the solid's motion for the fluid's dummy particles).
-    fn motion(&mut self) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
-        let r = self.raw_state();
-        (r.u, r.v)
-    }
-    /// [`Self::motion`] and the acceleration of the last force stage (bonds,
-    /// loads, gravity, contacts; without the external forces of
-    /// [`Self::set_external_forces`]) \[m/s²\]: the coupling predicts the
-    /// solid's motion over a fluid step from them.
+    /// Displacement, velocity and the acceleration of the last force stage
+    /// (bonds, loads, gravity, contacts; without the external forces of
+    /// [`Self::set_external_forces`]) \[m/s²\] of every particle, in f64:
+    /// the coupling places the fluid's dummy particles from them and
+    /// predicts the solid's motion over a fluid step.
     fn motion_acc(&mut self) -> (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<[f64; 2]>) {
         let r = self.raw_state();
         (r.u, r.v, r.acc)

@@ -607,25 +607,25 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
         ));
     }
 
-    // The boundary and fluid groups of the geometry (gauges, initial
+    // The boundary, fluid and solid groups of the geometry (gauges, initial
     // velocities and motion name them).
-    let (bound_mks, fluid_mks): (Vec<u32>, Vec<u32>) = {
-        let of = |bound: bool| -> Vec<u32> {
-            commands
-                .iter()
-                .filter_map(|c| match c {
-                    Command::SetMkBound { mk } if bound => Some(*mk),
-                    Command::SetMkFluid { mk } if !bound => Some(*mk),
-                    _ => None,
-                })
-                .collect()
-        };
-        (of(true), of(false))
-    };
+    let of = |pick: fn(&Command) -> Option<u32>| -> Vec<u32> { commands.iter().filter_map(pick).collect() };
+    let bound_mks = of(|c| match c {
+        Command::SetMkBound { mk } => Some(*mk),
+        _ => None,
+    });
+    let fluid_mks = of(|c| match c {
+        Command::SetMkFluid { mk } => Some(*mk),
+        _ => None,
+    });
+    let solid_mks = of(|c| match c {
+        Command::SetMkSolid { mk } => Some(*mk),
+        _ => None,
+    });
 
     // Materials and solids.
     // A fluid-only case needs no materials and no solids.
-    let no_solid = !commands.iter().any(|c| matches!(c, Command::SetMkSolid { .. }));
+    let no_solid = solid_mks.is_empty();
     let empty = |name: &str| Element {
         name: name.into(),
         attrs: Vec::new(),
@@ -1099,16 +1099,7 @@ pub fn parse_case_tree(text: &str, file: &str, dir: &Path, overrides: &[(String,
             None => Vec::new(),
             // With an LPM solid too: the moving walls precede the solid's
             // dummies in the fluid (solver::coupling).
-            Some(m) => {
-                let solid_mks: Vec<u32> = commands
-                    .iter()
-                    .filter_map(|c| match c {
-                        Command::SetMkSolid { mk } => Some(*mk),
-                        _ => None,
-                    })
-                    .collect();
-                super::motion::parse_motion(&cx, m, &bound_mks, &fluid_mks, &solid_mks)?
-            }
+            Some(m) => super::motion::parse_motion(&cx, m, &bound_mks, &fluid_mks, &solid_mks)?,
         };
         super::motion::apply_paddles(&cx, &mut motion, &paddles)?;
         // Floating bodies: fluid-only cases, groups that no <motion> moves.

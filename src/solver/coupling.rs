@@ -284,7 +284,7 @@ impl<F: CoupledFluid> Coupling<F> {
         // At the solid's velocity now, their densities (continuity) would
         // lag its motion, and the lag feeds energy into the solid's
         // fast modes: a plate under water would vibrate ever more
-        // (docs/VALIDATION.md, "Moving walls in coupled cases").
+        // (docs/VALIDATION.md, "The dummies' velocity over a fluid step").
         let half = 0.5 * self.fluid.last_dt().max(self.dt);
         let vel: Vec<[f64; 2]> = (0..v.len())
             .map(|i| {
@@ -363,15 +363,18 @@ impl<F: CoupledFluid> Coupling<F> {
         };
         let t = self.fluid.time();
         let (mut p, mut w) = m.at(t);
-        let (last_good, steps) = (self.outputs.last_good(), self.fluid.steps());
+        let (outputs, steps) = (&self.outputs, self.fluid.steps());
         let fail = |e: String| {
-            format!("health check failed at fluid step {steps} (solid step {step}): {e}. Last good fluid snapshot: {last_good}")
+            format!(
+                "health check failed at fluid step {steps} (solid step {step}): {e}. Last good fluid snapshot: {}",
+                outputs.last_good()
+            )
         };
         m.check_inside(&p, self.resolved.domain, t).map_err(fail)?;
         solid_clear_of_moving_walls(&|k| m.mk_of(k), &p, &w, &pos, v, &self.solid_mk, self.dp, t).map_err(fail)?;
         let n_moving = p.len();
         if let Some(n0) = &self.moving_normals {
-            let mut g: Vec<[f64; 2]> = n0.iter().enumerate().map(|(k, &n)| m.turn(k, n)).collect();
+            let mut g = m.turned(n0);
             g.resize(n_moving + pos.len(), [0.0; 2]);
             self.fluid.set_solid_normals(&g)?;
         }
@@ -421,8 +424,7 @@ impl<F: CoupledFluid> Coupling<F> {
     pub fn output(&mut self, wall_time: f64) -> Result<FluidLoop, String> {
         if let (Some(m), Some(n0)) = (&mut self.moving, &self.moving_normals) {
             m.turn_to(self.fluid.time());
-            let g: Vec<[f64; 2]> = n0.iter().enumerate().map(|(k, &n)| m.turn(k, n)).collect();
-            self.outputs.set_moving_ghosts(self.first_moving, &g);
+            self.outputs.set_moving_ghosts(self.first_moving, &m.turned(n0));
         }
         let view = self.fluid.view();
         self.outputs.gauges(&view, true)?;

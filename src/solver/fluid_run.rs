@@ -1153,6 +1153,12 @@ impl MovingWalls {
         self.maps[self.parts[k].0].apply_vector(v)
     }
 
+    /// The vectors `n0` of the moving particles at their start (mDBC
+    /// ghost-node vectors, one per particle), each turned by [`Self::turn`].
+    pub fn turned(&self, n0: &[[f64; 2]]) -> Vec<[f64; 2]> {
+        n0.iter().enumerate().map(|(k, &n)| self.turn(k, n)).collect()
+    }
+
     /// `Err` naming the group, the time and the place when a moving
     /// particle at `pos` (as [`Self::at`] gives them at `t`) is outside
     /// `domain`, where the fluid's cell list does not see it (DualSPHysics

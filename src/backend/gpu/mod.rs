@@ -864,11 +864,6 @@ impl SolidBackend for GpuSolid {
         h
     }
 
-    fn motion(&mut self) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
-        let b = self.read(&[binding::U, binding::V]);
-        (vec2s(&b[0]), vec2s(&b[1]))
-    }
-
     fn motion_acc(&mut self) -> (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<[f64; 2]>) {
         let b = self.read(&[binding::U, binding::V, binding::ACC]);
         (vec2s(&b[0]), vec2s(&b[1]), vec2s(&b[2]))
